@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(fabrichand VERSION 0.1.0 LANGUAGES CXX)
+
+# Options land in one generated config header (fabric/config.h).
+option(FABRIC_BUILD_TESTS "Build the unit and integration tests" ON)
+option(FABRIC_BUILD_TOOLS "Build the command-line programs (fabric-sim, ...)" ON)
+option(FABRIC_WITH_SUITESPARSE "Build the CHOLMOD reference solver" ON)
+option(FABRIC_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_library(fabric_warnings INTERFACE)
+target_compile_options(fabric_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(FABRIC_WERROR)
+  target_compile_options(fabric_warnings INTERFACE -Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+if(FABRIC_WITH_SUITESPARSE)
+  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+  find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+endif()
+
+configure_file(cmake/config.h.in ${CMAKE_BINARY_DIR}/generated/fabric/config.h)
+
+include(cmake/FabricTest.cmake)
+include(cmake/EmbedFile.cmake)
+
+add_subdirectory(schemas)
+add_subdirectory(sim)
+add_subdirectory(scene)
+if(FABRIC_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(FABRIC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

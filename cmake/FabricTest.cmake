@@ -1,0 +1,11 @@
+# fabric_add_test(NAME SOURCES... LIBS ...): one GoogleTest executable registered with ctest.
+find_package(GTest QUIET)
+function(fabric_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main fabric_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+if(GTest_FOUND)
+  include(GoogleTest)
+endif()

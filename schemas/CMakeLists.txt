@@ -1,0 +1,13 @@
+# The JSON Schemas are compiled into fabric::schemas so every program carries the exact
+# documents it validates against (a fresh install needs no data files beside the binary).
+set(FABRIC_SCHEMA_FILES scene)
+set(embedded "")
+foreach(name ${FABRIC_SCHEMA_FILES})
+  string(REPLACE "-" "_" symbol ${name})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}_schema.cc)
+  fabric_embed_text(${out} fabric::schemas ${symbol}_schema ${CMAKE_CURRENT_SOURCE_DIR}/${name}.schema.json)
+  list(APPEND embedded ${out})
+endforeach()
+add_library(fabric_schemas ${embedded})
+add_library(fabric::schemas ALIAS fabric_schemas)
+target_include_directories(fabric_schemas PUBLIC include)

@@ -1,0 +1,21 @@
+# fabric::sim — the cloth solver. Depends on Eigen (and CHOLMOD for the reference solver) only.
+add_library(fabric_sim
+  src/bending.cc
+  src/energy.cc
+  src/material.cc
+  src/membrane.cc
+  src/mesh.cc
+  src/model.cc
+  src/scene.cc
+  src/state.cc
+  src/step.cc
+  src/system.cc
+  src/version.cc)
+add_library(fabric::sim ALIAS fabric_sim)
+target_include_directories(fabric_sim PUBLIC include ${CMAKE_BINARY_DIR}/generated PRIVATE src)
+target_link_libraries(fabric_sim PUBLIC Eigen3::Eigen PRIVATE fabric_warnings)
+if(FABRIC_WITH_SUITESPARSE)
+  target_sources(fabric_sim PRIVATE src/cholmod_solver.cc)
+  target_include_directories(fabric_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(fabric_sim PRIVATE ${CHOLMOD_LIBRARY})
+endif()

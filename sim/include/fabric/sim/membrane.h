@@ -1,0 +1,35 @@
+// The co-rotational membrane triangle, value, force and stiffness (Etzmuss et al. 2003).
+// With R the rotation of the polar decomposition of the deformation gradient F (3x2), the
+// local displacements are u_k = R'(x_k - x_0) - p_k and
+//   E = ½ u' K u,   f = -R̄ K u,   ∂f/∂x ≈ -R̄ K R̄'   (R̄ = diag(R, R, R), R frozen).
+// For an isotropic C, f is the exact gradient of E with R(x); for an orthotropic C it is the
+// gradient with R frozen, the standard co-rotational approximation.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "fabric/sim/model.h"
+
+namespace fabric::sim {
+
+using Vector9d = Eigen::Matrix<double, 9, 1>;
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+using Matrix32d = Eigen::Matrix<double, 3, 2>;
+
+// Builds the rest data of a triangle (no slots). Fails on a degenerate triangle.
+Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1,
+                                            const Eigen::Vector3d& X2, const Eigen::Vector3d& warp,
+                                            const Eigen::Matrix3d& elasticity);
+
+// Rotation of the polar decomposition F = R S (R 3x2 with orthonormal columns). For a
+// collapsed triangle it returns `fallback`.
+Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
+                        const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                        const Matrix32d& fallback) noexcept;
+
+// x is the triangle's positions stacked (x0, x1, x2).
+double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept;
+Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept;
+Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R) noexcept;  // R̄ K R̄'
+
+}  // namespace fabric::sim

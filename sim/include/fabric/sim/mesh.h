@@ -1,0 +1,46 @@
+// Triangle meshes of the cloth in its rest shape: regular grids and OBJ files.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabric/sim/result.h"
+
+namespace fabric::sim {
+
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> positions;  // rest positions, m          (nv)
+  std::vector<std::array<int, 3>> triangles;  // vertex indices, CCW      (nt)
+  Eigen::Vector3d warp = Eigen::Vector3d::UnitX();  // material axis 1, projected on each triangle
+  // Grid meshes remember their vertex counts so edges can be named; 0 for other meshes.
+  int grid_nx = 0;
+  int grid_ny = 0;
+};
+
+// A size[0] x size[1] metre rectangle in the z = 0 plane, one corner at the origin, x along the
+// warp, with nx x ny vertices; vertex (i, j) has index i + nx * j. Cells are split along
+// alternating diagonals (a "union jack" pattern) so neither diagonal is favoured, which keeps
+// shear and bending symmetric under mirroring.
+Result<TriangleMesh> MakeGrid(double size_x, double size_y, int nx, int ny);
+
+// Reads vertices ("v") and faces ("f", polygons are fanned into triangles) from a Wavefront
+// OBJ file. Texture and normal indices are ignored.
+Result<TriangleMesh> LoadObj(const std::string& path, const Eigen::Vector3d& warp);
+Result<TriangleMesh> ParseObj(const std::string& text, const Eigen::Vector3d& warp);
+
+// Rejects meshes a solver cannot use, with a message naming the first offence: no triangles,
+// out-of-range or repeated indices, non-finite coordinates, degenerate (near-zero area or
+// sliver) triangles, duplicate vertices, unused vertices, non-manifold edges (more than two
+// triangles), inconsistent orientation, and a warp direction parallel to a triangle normal.
+Status ValidateMesh(const TriangleMesh& mesh);
+
+enum class GridEdge { kXMinus, kXPlus, kYMinus, kYPlus };
+Result<GridEdge> GridEdgeFromString(const std::string& name);  // "x-", "x+", "y-", "y+"
+const char* ToString(GridEdge edge);
+// The vertex indices along one edge of a grid mesh (empty for a non-grid mesh).
+std::vector<int> GridEdgeVertices(const TriangleMesh& mesh, GridEdge edge);
+
+}  // namespace fabric::sim

@@ -1,0 +1,91 @@
+// Model: compiled once from a SceneSpec, immutable while a session runs. It holds the rest
+// shape, per-triangle rest data, lumped masses, the block sparsity pattern with each
+// triangle's scatter slots, and only the force terms the scene uses.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabric/sim/material.h"
+#include "fabric/sim/result.h"
+#include "fabric/sim/scene.h"
+
+namespace fabric::sim {
+
+// Rest data of one co-rotational membrane triangle (Etzmuss et al. 2003).
+struct MembraneElement {
+  std::array<int, 3> v{};       // vertex indices
+  Eigen::Vector2d p1, p2;       // rest coordinates of vertices 1, 2 in the material frame
+                                // (vertex 0 at the origin, x along the projected warp), m
+  Eigen::Matrix2d dm_inv;       // inverse of D_m = [p1, p2]
+  double area = 0.0;            // rest area, m²
+  Eigen::Matrix<double, 6, 6> stiffness;  // K = A B' C B, local 2D stiffness, N/m
+  std::array<int, 9> slot;      // block slot of vertex pair (a, b) at index 3 a + b
+};
+
+// CSR pattern of 3x3 blocks, both triangles stored so a matrix-vector product needs no
+// transposes. Row i lists its columns in increasing order.
+struct BlockPattern {
+  std::vector<int> row_start;  // (nv + 1)
+  std::vector<int> col;        // (nblocks)
+  std::vector<int> diag;       // slot of block (i, i)   (nv)
+  int num_blocks() const { return static_cast<int>(col.size()); }
+};
+
+// A scalar sparse symmetric matrix in CSR form, applied to each coordinate alike (K ⊗ I3).
+struct ScalarCsr {
+  std::vector<int> row_start;  // (n + 1)
+  std::vector<int> col;        // (nnz)
+  std::vector<double> value;   // (nnz)
+  std::vector<double> diag;    // (n)
+};
+
+// Which force terms and features a model was built with: a scene pays only for these.
+struct Components {
+  bool membrane = true;
+  bool bending = false;
+  bool membrane_damping = false;
+  bool bending_damping = false;
+  bool gravity = false;
+  bool pins = false;
+  std::vector<std::string> Names() const;
+};
+
+struct Model {
+  int num_vertices = 0;
+  int num_triangles = 0;
+  double dt = 0.0;                  // s
+  Eigen::Vector3d gravity;          // m/s²
+  SolverOptions solver;
+  Material material;
+  Components components;
+
+  std::vector<Eigen::Vector3d> rest_positions;  // (nv)
+  std::vector<std::array<int, 3>> triangles;    // (nt)
+  std::vector<double> mass;                     // lumped (mixed Voronoi) mass, kg   (nv)
+  std::vector<double> vertex_area;              // rest area lumped on the vertex, m² (nv)
+  std::vector<MembraneElement> elements;        // (nt)
+  BlockPattern pattern;
+
+  // Bending: the constant Hessian K_b of the quadratic bending energy ½ x' (K_b ⊗ I3) x,
+  // in N/m. Empty (no rows) when the scene has no bending.
+  ScalarCsr bending;
+
+  std::vector<int> pinned;             // sorted vertex indices
+  std::vector<std::uint8_t> is_pinned;  // (nv)
+
+  // Grid dimensions when the mesh was a grid (0 otherwise), for naming edges in outputs.
+  int grid_nx = 0;
+  int grid_ny = 0;
+
+  double total_mass() const;
+};
+
+// Builds the model. Fails with a message on an invalid scene or mesh.
+Result<Model> Compile(const SceneSpec& spec);
+
+}  // namespace fabric::sim

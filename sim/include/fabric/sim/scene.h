@@ -1,0 +1,43 @@
+// SceneSpec: the editable description of a simulation, compiled once into an immutable Model.
+// It holds plain values only; parsing JSON scene files is the job of fabric::scene.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabric/sim/material.h"
+#include "fabric/sim/mesh.h"
+
+namespace fabric::sim {
+
+enum class LinearSolverType {
+  kPcg,      // filtered preconditioned conjugate gradient (Baraff-Witkin), the real-time path
+  kCholmod,  // sparse Cholesky of the same filtered system: the reference for solver error
+};
+const char* ToString(LinearSolverType type);
+Result<LinearSolverType> LinearSolverFromString(const std::string& name);
+
+struct SolverOptions {
+  double tolerance = 1e-6;          // relative: stop when r'Pr <= tolerance² r0'Pr0
+  double absolute_tolerance = 1e-15;  // floor on sqrt(r'Pr) (sqrt(J)), for near-rest states
+  int max_iterations = 100;
+  bool warm_start = true;  // start PCG from the previous step's velocity change
+  LinearSolverType linear_solver = LinearSolverType::kPcg;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SceneSpec {
+  TriangleMesh mesh;
+  Material material;
+  std::vector<int> pinned;  // vertex indices held at their rest position, sorted, unique
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // m/s²
+  double dt = 1e-3;                                            // s
+  SolverOptions solver;
+
+  bool IsValid(std::string* error) const;  // checks everything but the mesh (ValidateMesh)
+};
+
+}  // namespace fabric::sim

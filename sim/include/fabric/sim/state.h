@@ -1,0 +1,85 @@
+// State: everything that changes from step to step, allocated once by MakeState.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabric/sim/model.h"
+
+namespace fabric::sim {
+
+class CholmodSolver;  // reference direct solver, only created when the scene asks for it
+
+// Per-vertex constraint filter of Baraff & Witkin (1998): the directions in which the velocity
+// change is prescribed (by z) instead of solved for.
+enum class FilterKind : std::uint8_t {
+  kFree = 0,    // S = I
+  kOneAxis = 1,  // S = I - p p'
+  kTwoAxes = 2,  // S = I - p p' - q q'
+  kFixed = 3,    // S = 0
+};
+
+enum class StepStatus {
+  kOk = 0,
+  kNotConverged,  // PCG hit its iteration cap; the step was still taken
+  kIndefinite,    // the system matrix was not positive definite: step rejected
+  kNonFinite,     // a non-finite number appeared: step rejected, state left as before
+};
+const char* ToString(StepStatus status);
+
+struct SolveStats {
+  int iterations = 0;
+  double initial_residual = 0.0;  // sqrt(r0' P r0)
+  double final_residual = 0.0;    // sqrt(r' P r)
+  bool converged = false;
+  bool indefinite = false;  // a negative curvature (or NaN) showed A is not positive definite
+};
+
+struct State {
+  double time = 0.0;  // s
+  long steps = 0;
+
+  Eigen::VectorXd x;   // positions, m            (3 nv)
+  Eigen::VectorXd v;   // velocities, m/s          (3 nv)
+  Eigen::VectorXd dv;  // last velocity change (the warm start of the next solve)   (3 nv)
+
+  // per-step scratch and results
+  Eigen::VectorXd force;   // total force at the start of the step, N   (3 nv)
+  Eigen::VectorXd rhs;     // b of A dv = b, N·s                         (3 nv)
+  Eigen::VectorXd residual_full;  // A dv - b after the solve, N·s      (3 nv)
+  Eigen::VectorXd reaction;  // force each constraint exerts on the cloth, N (3 nv; 0 if free)
+  std::vector<Eigen::Matrix<double, 3, 2>> rotation;  // per-triangle rotation R (3x2)  (nt)
+  std::vector<Eigen::Matrix3d> stiffness_blocks;  // membrane R K R' blocks, N/m   (nblocks)
+  double membrane_coeff = 0.0;  // h τ_m + h²: scale of the membrane blocks in A
+  double bending_coeff = 0.0;   // h τ_b + h²: scale of K_b in A
+
+  // constraint filter
+  std::vector<FilterKind> filter;                   // (nv)
+  std::vector<Eigen::Vector3d> filter_p, filter_q;  // constrained directions   (nv)
+  Eigen::VectorXd z;  // prescribed velocity change in the constrained directions   (3 nv)
+
+  // PCG vectors
+  std::vector<Eigen::Matrix3d> precond;  // inverse diagonal blocks   (nv)
+  Eigen::VectorXd pcg_r, pcg_c, pcg_q, pcg_s;  // (3 nv)
+
+  SolveStats last_solve;
+  StepStatus last_status = StepStatus::kOk;
+  long rejected_steps = 0;  // indefinite or non-finite solves, state left unchanged
+
+  std::shared_ptr<CholmodSolver> cholmod;  // only for LinearSolverType::kCholmod
+
+  State();
+  ~State();
+  State(State&&) noexcept;
+  State& operator=(State&&) noexcept;
+  State(const State&);
+  State& operator=(const State&);
+};
+
+// The rest shape at rest: x = rest positions, v = 0, pins applied.
+State MakeState(const Model& model);
+
+}  // namespace fabric::sim

@@ -1,0 +1,4 @@
+#pragma once
+namespace fabric {
+const char* Version();
+}

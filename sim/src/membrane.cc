@@ -1,0 +1,104 @@
+#include "fabric/sim/membrane.h"
+
+#include <cmath>
+
+namespace fabric::sim {
+namespace {
+
+// local displacements u = (u0, u1, u2) with u0 = 0: u_k = R'(x_k - x_0) - p_k
+Eigen::Matrix<double, 6, 1> LocalDisplacement(const MembraneElement& e, const Matrix32d& R,
+                                              const Vector9d& x) {
+  Eigen::Matrix<double, 6, 1> u;
+  u.segment<2>(0).setZero();
+  u.segment<2>(2) = R.transpose() * (x.segment<3>(3) - x.segment<3>(0)) - e.p1;
+  u.segment<2>(4) = R.transpose() * (x.segment<3>(6) - x.segment<3>(0)) - e.p2;
+  return u;
+}
+
+}  // namespace
+
+Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1,
+                                            const Eigen::Vector3d& X2, const Eigen::Vector3d& warp,
+                                            const Eigen::Matrix3d& elasticity) {
+  const Eigen::Vector3d e1 = X1 - X0, e2 = X2 - X0;
+  const Eigen::Vector3d normal = e1.cross(e2);
+  const double twice_area = normal.norm();
+  if (!(twice_area > 0.0)) return Error{"degenerate triangle"};
+  const Eigen::Vector3d n = normal / twice_area;
+  // material frame: u along the warp projected on the triangle, v = n x u
+  Eigen::Vector3d u = warp - warp.dot(n) * n;
+  if (u.norm() < 1e-9 * warp.norm()) return Error{"warp direction has no projection on a triangle"};
+  u.normalize();
+  const Eigen::Vector3d v = n.cross(u);
+
+  MembraneElement el;
+  el.p1 = Eigen::Vector2d(e1.dot(u), e1.dot(v));
+  el.p2 = Eigen::Vector2d(e2.dot(u), e2.dot(v));
+  Eigen::Matrix2d dm;
+  dm << el.p1, el.p2;
+  el.dm_inv = dm.inverse();
+  el.area = 0.5 * twice_area;
+
+  // strain-displacement matrix B (3x6): shape-function gradients are the rows of dm_inv
+  const Eigen::Vector2d g1 = el.dm_inv.row(0).transpose();
+  const Eigen::Vector2d g2 = el.dm_inv.row(1).transpose();
+  const Eigen::Vector2d g0 = -(g1 + g2);
+  Eigen::Matrix<double, 3, 6> B;
+  const Eigen::Vector2d g[3] = {g0, g1, g2};
+  for (int k = 0; k < 3; ++k) {
+    B.block<3, 2>(0, 2 * k) << g[k].x(), 0.0,  //
+        0.0, g[k].y(),                         //
+        g[k].y(), g[k].x();
+  }
+  el.stiffness = el.area * B.transpose() * elasticity * B;
+  el.slot.fill(-1);
+  return el;
+}
+
+Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
+                        const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                        const Matrix32d& fallback) noexcept {
+  const Eigen::Vector3d d1 = x1 - x0, d2 = x2 - x0;
+  const Eigen::Vector3d normal = d1.cross(d2);
+  const double nn = normal.norm(), l1 = d1.norm();
+  if (!(nn > 1e-300) || !(l1 > 1e-300)) return fallback;
+  // an orthonormal basis (a, b) of the deformed triangle's plane
+  const Eigen::Vector3d a = d1 / l1;
+  const Eigen::Vector3d b = (normal / nn).cross(a);
+  // F = [d1 d2] Dm^-1 expressed in (a, b): a 2x2 matrix whose polar rotation is closed form
+  Eigen::Matrix2d ds;
+  ds << l1, a.dot(d2), 0.0, b.dot(d2);
+  const Eigen::Matrix2d f = ds * e.dm_inv;
+  const double c = f(0, 0) + f(1, 1), s = f(1, 0) - f(0, 1);
+  const double r = std::hypot(c, s);
+  if (!(r > 0.0)) return fallback;
+  Eigen::Matrix2d rot;
+  rot << c / r, -s / r, s / r, c / r;
+  Eigen::Matrix<double, 3, 2> basis;
+  basis << a, b;
+  return basis * rot;
+}
+
+double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept {
+  const Eigen::Matrix<double, 6, 1> u = LocalDisplacement(e, R, x);
+  return 0.5 * u.dot(e.stiffness * u);
+}
+
+Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept {
+  const Eigen::Matrix<double, 6, 1> f_local = -(e.stiffness * LocalDisplacement(e, R, x));
+  Vector9d f;
+  for (int k = 0; k < 3; ++k) f.segment<3>(3 * k) = R * f_local.segment<2>(2 * k);
+  return f;
+}
+
+Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R) noexcept {
+  Matrix9d k;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      k.block<3, 3>(3 * a, 3 * b) = R * e.stiffness.block<2, 2>(2 * a, 2 * b) * R.transpose();
+    }
+  }
+  return k;
+}
+
+}  // namespace fabric::sim

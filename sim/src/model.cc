@@ -1,0 +1,167 @@
+#include "fabric/sim/model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fabric/sim/bending.h"
+#include "fabric/sim/membrane.h"
+
+namespace fabric::sim {
+namespace {
+
+// mixed Voronoi areas of a triangle's vertices (Meyer, Desbrun, Schröder, Barr 2003)
+std::array<double, 3> VoronoiAreas(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   const Eigen::Vector3d& c) {
+  const Eigen::Vector3d p[3] = {a, b, c};
+  const double area = 0.5 * (b - a).cross(c - a).norm();
+  std::array<double, 3> out{};
+  // an obtuse corner gets half the area, the others a quarter each
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d u = p[(k + 1) % 3] - p[k], v = p[(k + 2) % 3] - p[k];
+    if (u.dot(v) < 0.0) {
+      for (int m = 0; m < 3; ++m) out[m] = (m == k) ? 0.5 * area : 0.25 * area;
+      return out;
+    }
+  }
+  auto cot = [&](int k) {  // cotangent of the angle at corner k
+    const Eigen::Vector3d u = p[(k + 1) % 3] - p[k], v = p[(k + 2) % 3] - p[k];
+    return u.dot(v) / u.cross(v).norm();
+  };
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    out[k] = 0.125 * ((p[j] - p[k]).squaredNorm() * cot(i) + (p[i] - p[k]).squaredNorm() * cot(j));
+  }
+  return out;
+}
+
+BlockPattern MakePattern(int nv, const std::vector<std::array<int, 3>>& triangles) {
+  std::vector<std::vector<int>> neighbours(nv);
+  for (int i = 0; i < nv; ++i) neighbours[i].push_back(i);
+  for (const auto& t : triangles) {
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        if (a != b) neighbours[t[a]].push_back(t[b]);
+      }
+    }
+  }
+  BlockPattern p;
+  p.row_start.assign(nv + 1, 0);
+  p.diag.assign(nv, -1);
+  for (int i = 0; i < nv; ++i) {
+    auto& n = neighbours[i];
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+    p.row_start[i + 1] = p.row_start[i] + static_cast<int>(n.size());
+    for (int j : n) {
+      if (j == i) p.diag[i] = static_cast<int>(p.col.size());
+      p.col.push_back(j);
+    }
+  }
+  return p;
+}
+
+int FindSlot(const BlockPattern& p, int row, int col) {
+  const auto begin = p.col.begin() + p.row_start[row];
+  const auto end = p.col.begin() + p.row_start[row + 1];
+  const auto it = std::lower_bound(begin, end, col);
+  return (it != end && *it == col) ? static_cast<int>(it - p.col.begin()) : -1;
+}
+
+ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
+  ScalarCsr out;
+  const int n = static_cast<int>(m.rows());
+  out.row_start.assign(n + 1, 0);
+  out.diag.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m, i); it; ++it) {
+      if (it.value() == 0.0) continue;
+      out.col.push_back(static_cast<int>(it.col()));
+      out.value.push_back(it.value());
+      if (it.col() == i) out.diag[i] = it.value();
+    }
+    out.row_start[i + 1] = static_cast<int>(out.col.size());
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> Components::Names() const {
+  std::vector<std::string> names;
+  if (membrane) names.push_back("membrane");
+  if (bending) names.push_back("bending");
+  if (membrane_damping) names.push_back("membrane_damping");
+  if (bending_damping) names.push_back("bending_damping");
+  if (gravity) names.push_back("gravity");
+  if (pins) names.push_back("pins");
+  return names;
+}
+
+double Model::total_mass() const {
+  double m = 0.0;
+  for (double mi : mass) m += mi;
+  return m;
+}
+
+Result<Model> Compile(const SceneSpec& spec) {
+  std::string error;
+  if (!spec.IsValid(&error)) return Error{error};
+  if (Status s = ValidateMesh(spec.mesh); !s) return Error{"mesh: " + s.error()};
+
+  Model m;
+  m.num_vertices = static_cast<int>(spec.mesh.positions.size());
+  m.num_triangles = static_cast<int>(spec.mesh.triangles.size());
+  m.dt = spec.dt;
+  m.gravity = spec.gravity;
+  m.solver = spec.solver;
+  m.material = spec.material;
+  m.rest_positions = spec.mesh.positions;
+  m.triangles = spec.mesh.triangles;
+  m.grid_nx = spec.mesh.grid_nx;
+  m.grid_ny = spec.mesh.grid_ny;
+
+  // membrane elements and lumped areas
+  const Eigen::Matrix3d c = spec.material.ElasticityTensor();
+  m.vertex_area.assign(m.num_vertices, 0.0);
+  m.elements.reserve(m.num_triangles);
+  for (int t = 0; t < m.num_triangles; ++t) {
+    const auto& tri = m.triangles[t];
+    const auto& x0 = m.rest_positions[tri[0]];
+    const auto& x1 = m.rest_positions[tri[1]];
+    const auto& x2 = m.rest_positions[tri[2]];
+    Result<MembraneElement> el = MakeMembraneElement(x0, x1, x2, spec.mesh.warp, c);
+    if (!el) return Error{"triangle " + std::to_string(t) + ": " + el.error()};
+    el->v = tri;
+    m.elements.push_back(std::move(el.value()));
+    const auto areas = VoronoiAreas(x0, x1, x2);
+    for (int k = 0; k < 3; ++k) m.vertex_area[tri[k]] += areas[k];
+  }
+  m.mass.resize(m.num_vertices);
+  for (int i = 0; i < m.num_vertices; ++i) m.mass[i] = spec.material.density * m.vertex_area[i];
+
+  // sparsity pattern and each triangle's scatter slots
+  m.pattern = MakePattern(m.num_vertices, m.triangles);
+  for (auto& el : m.elements) {
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) el.slot[3 * a + b] = FindSlot(m.pattern, el.v[a], el.v[b]);
+    }
+  }
+
+  m.pinned = spec.pinned;
+  m.is_pinned.assign(m.num_vertices, 0);
+  for (int i : m.pinned) m.is_pinned[i] = 1;
+
+  m.components.membrane = true;
+  m.components.membrane_damping = spec.material.damping.stretch > 0.0;
+  m.components.gravity = spec.gravity.squaredNorm() > 0.0;
+  m.components.pins = !m.pinned.empty();
+  if (spec.material.bend && (spec.material.bend->warp > 0.0 || spec.material.bend->weft > 0.0)) {
+    m.components.bending = true;
+    m.components.bending_damping = spec.material.damping.bend > 0.0;
+    const CurvatureOperators ops = MakeCurvatureOperators(m);
+    m.bending = ToScalarCsr(BendingHessian(m, ops, *spec.material.bend));
+  }
+  return m;
+}
+
+}  // namespace fabric::sim

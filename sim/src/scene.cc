@@ -1,0 +1,66 @@
+#include "fabric/sim/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace fabric::sim {
+
+const char* ToString(LinearSolverType type) {
+  switch (type) {
+    case LinearSolverType::kPcg: return "pcg";
+    case LinearSolverType::kCholmod: return "cholmod";
+  }
+  return "?";
+}
+
+Result<LinearSolverType> LinearSolverFromString(const std::string& name) {
+  if (name == "pcg") return LinearSolverType::kPcg;
+  if (name == "cholmod") return LinearSolverType::kCholmod;
+  return Error{"unknown linear solver '" + name + "' (expected pcg or cholmod)"};
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0)) {
+    return fail("solver.tolerance must lie between 0 and 1 (relative residual)");
+  }
+  if (!(std::isfinite(absolute_tolerance) && absolute_tolerance >= 0.0)) {
+    return fail("solver.absolute_tolerance must be finite and non-negative");
+  }
+  if (max_iterations < 1 || max_iterations > 100000) {
+    return fail("solver.max_iterations must be between 1 and 100000");
+  }
+  return true;
+}
+
+bool SceneSpec::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (!material.IsValid(error)) return false;
+  if (!solver.IsValid(error)) return false;
+  if (!(std::isfinite(dt) && dt > 0.0 && dt <= 0.1)) {
+    std::ostringstream s;
+    s << "dt = " << dt << " s: the time step must be positive and at most 0.1 s";
+    return fail(s.str());
+  }
+  if (!gravity.allFinite() || gravity.norm() > 1000.0) {
+    return fail("gravity must be a finite vector of at most 1000 m/s^2");
+  }
+  const int nv = static_cast<int>(mesh.positions.size());
+  for (size_t k = 0; k < pinned.size(); ++k) {
+    if (pinned[k] < 0 || pinned[k] >= nv) {
+      return fail("pin: vertex " + std::to_string(pinned[k]) + " does not exist (the mesh has " +
+                  std::to_string(nv) + " vertices)");
+    }
+    if (k > 0 && pinned[k] <= pinned[k - 1]) return fail("pin: the vertex list must be sorted and unique");
+  }
+  return true;
+}
+
+}  // namespace fabric::sim

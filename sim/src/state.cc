@@ -1,0 +1,68 @@
+#include "fabric/sim/state.h"
+
+#include "cholmod_solver.h"
+#include "fabric/config.h"
+
+namespace fabric::sim {
+
+const char* ToString(StepStatus status) {
+  switch (status) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kNotConverged: return "not_converged";
+    case StepStatus::kIndefinite: return "indefinite";
+    case StepStatus::kNonFinite: return "non_finite";
+  }
+  return "?";
+}
+
+State::State() = default;
+State::~State() = default;
+State::State(State&&) noexcept = default;
+State& State::operator=(State&&) noexcept = default;
+State::State(const State&) = default;
+State& State::operator=(const State&) = default;
+
+State MakeState(const Model& model) {
+  const int nv = model.num_vertices, n = 3 * nv;
+  State s;
+  s.x.resize(n);
+  for (int i = 0; i < nv; ++i) s.x.segment<3>(3 * i) = model.rest_positions[i];
+  s.v = Eigen::VectorXd::Zero(n);
+  s.dv = Eigen::VectorXd::Zero(n);
+  s.force = Eigen::VectorXd::Zero(n);
+  s.rhs = Eigen::VectorXd::Zero(n);
+  s.residual_full = Eigen::VectorXd::Zero(n);
+  s.reaction = Eigen::VectorXd::Zero(n);
+  // the rest frame of each triangle is its material frame: R = [u v]
+  s.rotation.resize(model.num_triangles);
+  for (int t = 0; t < model.num_triangles; ++t) {
+    const auto& e = model.elements[t];
+    const Eigen::Vector3d x0 = model.rest_positions[e.v[0]];
+    const Eigen::Vector3d x1 = model.rest_positions[e.v[1]];
+    const Eigen::Vector3d x2 = model.rest_positions[e.v[2]];
+    const Eigen::Vector3d n3 = (x1 - x0).cross(x2 - x0).normalized();
+    // recover u from p1 (the coordinates of x1 - x0 in the frame)
+    const Eigen::Vector3d d = x1 - x0;
+    const Eigen::Vector3d d_perp = n3.cross(d);
+    const Eigen::Vector3d u = (e.p1.x() * d - e.p1.y() * d_perp) / d.squaredNorm();
+    s.rotation[t] << u, n3.cross(u);
+  }
+  s.stiffness_blocks.assign(model.pattern.num_blocks(), Eigen::Matrix3d::Zero());
+  s.filter.assign(nv, FilterKind::kFree);
+  s.filter_p.assign(nv, Eigen::Vector3d::Zero());
+  s.filter_q.assign(nv, Eigen::Vector3d::Zero());
+  s.z = Eigen::VectorXd::Zero(n);
+  s.precond.assign(nv, Eigen::Matrix3d::Identity());
+  s.pcg_r = Eigen::VectorXd::Zero(n);
+  s.pcg_c = Eigen::VectorXd::Zero(n);
+  s.pcg_q = Eigen::VectorXd::Zero(n);
+  s.pcg_s = Eigen::VectorXd::Zero(n);
+#if FABRIC_WITH_SUITESPARSE
+  if (model.solver.linear_solver == LinearSolverType::kCholmod) {
+    s.cholmod = std::make_shared<CholmodSolver>(model);
+  }
+#endif
+  return s;
+}
+
+}  // namespace fabric::sim

@@ -1,0 +1,7 @@
+#include "fabric/sim/version.h"
+
+#include "fabric/config.h"
+
+namespace fabric {
+const char* Version() { return FABRIC_VERSION; }
+}  // namespace fabric
