@@ -13,7 +13,7 @@ add_library(fabric_sim
   src/version.cc)
 add_library(fabric::sim ALIAS fabric_sim)
 target_include_directories(fabric_sim PUBLIC include ${CMAKE_BINARY_DIR}/generated PRIVATE src)
-target_link_libraries(fabric_sim PUBLIC Eigen3::Eigen PRIVATE fabric_warnings)
+target_link_libraries(fabric_sim PUBLIC fabric::common Eigen3::Eigen PRIVATE fabric_warnings)
 if(FABRIC_WITH_SUITESPARSE)
   target_sources(fabric_sim PRIVATE src/cholmod_solver.cc)
   target_include_directories(fabric_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})

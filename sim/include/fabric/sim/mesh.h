@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "fabric/sim/result.h"
+#include "fabric/common/result.h"
 
 namespace fabric::sim {
 

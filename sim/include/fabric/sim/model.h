@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "fabric/sim/material.h"
-#include "fabric/sim/result.h"
+#include "fabric/common/result.h"
 #include "fabric/sim/scene.h"
 
 namespace fabric::sim {

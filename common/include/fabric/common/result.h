@@ -1,4 +1,5 @@
-// Result<T>: a value or an error message, for the edges of sim (compile, load, validate).
+// Result<T>: a value or an error message, for the edges of every library (compile, load,
+// validate, parse).
 // The real-time step never uses it; it returns a StepStatus instead.
 #pragma once
 
