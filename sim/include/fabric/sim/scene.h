@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "fabric/sim/contact.h"
 #include "fabric/sim/material.h"
 #include "fabric/sim/mesh.h"
 
@@ -36,6 +37,7 @@ struct SceneSpec {
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // m/s²
   double dt = 1e-3;                                            // s
   SolverOptions solver;
+  std::vector<FingerSpec> fingers;  // zero, one or two fingertips
 
   bool IsValid(std::string* error) const;  // checks everything but the mesh (ValidateMesh)
 };

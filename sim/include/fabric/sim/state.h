@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "fabric/sim/contact.h"
 #include "fabric/sim/model.h"
 
 namespace fabric::sim {
@@ -64,6 +65,9 @@ struct State {
   // PCG vectors
   std::vector<Eigen::Matrix3d> precond;  // inverse diagonal blocks   (nv)
   Eigen::VectorXd pcg_r, pcg_c, pcg_q, pcg_s;  // (3 nv)
+
+  // fingertips, one per model finger (empty in a scene without fingers)
+  std::vector<FingerState> fingers;
 
   SolveStats last_solve;
   StepStatus last_status = StepStatus::kOk;
