@@ -2,6 +2,7 @@
 add_library(fabric_sim
   src/bending.cc
   src/energy.cc
+  src/forces.cc
   src/material.cc
   src/membrane.cc
   src/mesh.cc

@@ -1,1 +1,3 @@
 add_subdirectory(sim)
+add_subdirectory(scene)
+add_subdirectory(tools)

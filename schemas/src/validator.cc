@@ -36,20 +36,25 @@ Status Validator::Validate(const nlohmann::json& document) const {
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter adapter(document);
   if (validator.validate(impl_->schema, adapter, &results)) return Status::Ok();
-  // valijson reports the innermost failure last; keep the most specific few
+  // valijson lists the specific failure first, then one "Failed to validate ..." line per
+  // enclosing schema; keep the specific ones, with the location as a JSON pointer
   std::ostringstream out;
   valijson::ValidationResults::Error error;
   int shown = 0;
-  std::string last;
   while (results.popError(error)) {
-    std::string where;
-    for (const auto& part : error.context) where += part == "<root>" ? "" : part;
-    if (where.empty()) where = "/";
-    std::string line = where + ": " + error.description;
-    if (line == last) continue;
-    last = line;
-    if (shown++ < 4) out << (shown > 1 ? "; " : "") << line;
+    if (error.description.rfind("Failed to validate", 0) == 0) continue;
+    std::string pointer;
+    for (const auto& part : error.context) {
+      if (part == "<root>") continue;
+      const bool bracketed = part.size() >= 2 && part.front() == '[' && part.back() == ']';
+      std::string name = bracketed ? part.substr(1, part.size() - 2) : part;
+      if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+      pointer += "/" + name;
+    }
+    if (pointer.empty()) pointer = "/";
+    if (shown++ < 4) out << (shown > 1 ? "; " : "") << pointer << ": " << error.description;
   }
+  if (shown == 0) out << "the document does not match the schema";
   return Error{"schema violation: " + out.str()};
 }
 

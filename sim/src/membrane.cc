@@ -101,4 +101,35 @@ Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R) noexcept 
   return k;
 }
 
+Eigen::Matrix3d MembraneGeometricStiffness(const MembraneElement& e, const Matrix32d& R,
+                                           const Vector9d& x,
+                                           const Eigen::Matrix3d& elasticity) noexcept {
+  // co-rotated stretch S = R' F and its linear strain, Voigt (e11, e22, 2 e12)
+  Eigen::Matrix<double, 3, 2> ds;
+  ds << x.segment<3>(3) - x.segment<3>(0), x.segment<3>(6) - x.segment<3>(0);
+  const Eigen::Matrix2d s = R.transpose() * ds * e.dm_inv;
+  const Eigen::Vector3d strain(s(0, 0) - 1.0, s(1, 1) - 1.0, s(0, 1) + s(1, 0));
+  const Eigen::Vector3d voigt = elasticity * strain;
+  // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form)
+  const double a = voigt[0], b = voigt[2], c = voigt[1];
+  const double mean = 0.5 * (a + c), radius = std::hypot(0.5 * (a - c), b);
+  const double l1 = mean + radius, l2 = mean - radius;
+  Eigen::Matrix2d stress;
+  if (l2 >= 0.0) {
+    stress << a, b, b, c;
+  } else if (l1 <= 0.0) {
+    return Eigen::Matrix3d::Zero();
+  } else {
+    // only l1 > 0 survives: l1 v v' with v its unit eigenvector
+    Eigen::Vector2d v = std::abs(b) > 1e-300 ? Eigen::Vector2d(b, l1 - a) : (a >= c ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
+    v.normalize();
+    stress = l1 * v * v.transpose();
+  }
+  Eigen::Matrix<double, 2, 3> g;
+  g.col(1) = e.dm_inv.row(0).transpose();
+  g.col(2) = e.dm_inv.row(1).transpose();
+  g.col(0) = -(g.col(1) + g.col(2));
+  return e.area * g.transpose() * stress * g;
+}
+
 }  // namespace fabric::sim

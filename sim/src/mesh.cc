@@ -37,12 +37,15 @@ Result<TriangleMesh> MakeGrid(double size_x, double size_y, int nx, int ny) {
       mesh.positions.emplace_back(size_x * i / (nx - 1), size_y * j / (ny - 1), 0.0);
     }
   }
-  // union jack: the diagonal alternates like a chequerboard
+  // the diagonal alternates from row to row (a herringbone): half the cells use each diagonal,
+  // every interior vertex has valence 6, and the directional second-derivative operators of
+  // the bending model are exact on quadratic fields (a chequerboard "union jack" pattern makes
+  // the mixed one alternate between 0 and twice its value)
   mesh.triangles.reserve(2 * static_cast<size_t>(nx - 1) * (ny - 1));
   for (int j = 0; j + 1 < ny; ++j) {
     for (int i = 0; i + 1 < nx; ++i) {
       const int a = i + nx * j, b = a + 1, c = a + 1 + nx, d = a + nx;
-      if ((i + j) % 2 == 0) {
+      if (j % 2 == 0) {
         mesh.triangles.push_back({a, b, c});
         mesh.triangles.push_back({a, c, d});
       } else {

@@ -115,6 +115,7 @@ Result<Model> Compile(const SceneSpec& spec) {
   m.gravity = spec.gravity;
   m.solver = spec.solver;
   m.material = spec.material;
+  m.elasticity = spec.material.ElasticityTensor();
   m.rest_positions = spec.mesh.positions;
   m.triangles = spec.mesh.triangles;
   m.grid_nx = spec.mesh.grid_nx;

@@ -2,7 +2,7 @@
 
 #include "cholmod_solver.h"
 #include "fabric/config.h"
-#include "fabric/sim/membrane.h"
+#include "fabric/sim/forces.h"
 #include "system.h"
 
 namespace fabric::sim {
@@ -16,33 +16,6 @@ void ResetFilterToPins(const Model& model, State& state) noexcept {
 
 namespace {
 
-// rotations, elastic forces and the membrane blocks R K R', in one pass over the triangles
-void AssembleMembrane(const Model& model, State& state) noexcept {
-  for (auto& block : state.stiffness_blocks) block.setZero();
-  for (int t = 0; t < model.num_triangles; ++t) {
-    const MembraneElement& e = model.elements[t];
-    // gather
-    Vector9d x;
-    for (int k = 0; k < 3; ++k) x.segment<3>(3 * k) = state.x.segment<3>(3 * e.v[k]);
-    // rotation of the polar decomposition (kept from the last step if the triangle collapsed)
-    const Matrix32d R = PolarRotation(e, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6),
-                                      state.rotation[t]);
-    state.rotation[t] = R;
-    // f = -R K (R'x - p), scattered
-    const Vector9d f = MembraneForce(e, R, x);
-    for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * e.v[k]) += f.segment<3>(3 * k);
-    // stiffness blocks R K_ab R' into their preallocated slots
-    for (int a = 0; a < 3; ++a) {
-      const Eigen::Matrix<double, 3, 2> rk0 = R * e.stiffness.block<2, 2>(2 * a, 0);
-      const Eigen::Matrix<double, 3, 2> rk1 = R * e.stiffness.block<2, 2>(2 * a, 2);
-      const Eigen::Matrix<double, 3, 2> rk2 = R * e.stiffness.block<2, 2>(2 * a, 4);
-      state.stiffness_blocks[e.slot[3 * a + 0]].noalias() += rk0 * R.transpose();
-      state.stiffness_blocks[e.slot[3 * a + 1]].noalias() += rk1 * R.transpose();
-      state.stiffness_blocks[e.slot[3 * a + 2]].noalias() += rk2 * R.transpose();
-    }
-  }
-}
-
 bool AllFinite(const Eigen::VectorXd& v) noexcept { return v.allFinite(); }
 
 }  // namespace
@@ -54,14 +27,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   state.bending_coeff = c.bending ? h * model.material.damping.bend + h * h : 0.0;
 
   // forces at the start of the step: membrane, bending, gravity
-  state.force.setZero();
-  AssembleMembrane(model, state);
-  if (c.bending) internal::AddBendingProduct(model, -1.0, state.x, state.force);
-  if (c.gravity) {
-    for (int i = 0; i < model.num_vertices; ++i) {
-      state.force.segment<3>(3 * i) += model.mass[i] * model.gravity;
-    }
-  }
+  ComputeForces(model, state, RotationUpdate::kRecompute);
   // b = h (f0 + h ∂f/∂x v0) with the viscous forces -τ K v folded in: -(h τ + h²) K v0
   state.rhs = h * state.force;
   internal::AddMembraneProduct(model, state, -state.membrane_coeff, state.v, state.rhs);

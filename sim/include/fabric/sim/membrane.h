@@ -32,4 +32,15 @@ double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector
 Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept;
 Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R) noexcept;  // R̄ K R̄'
 
+// The initial-stress (geometric) stiffness that the frozen rotation leaves out: a stretched
+// membrane resists being pushed sideways, like a taut string (T / l). With the co-rotated
+// stress σ = C ε (2x2) clamped to its tensile part σ⁺ (cloth buckles rather than resisting
+// compression, and a negative term would make A indefinite), the block of vertices (a, b) is
+//   K_g,ab = A (g_a' σ⁺ g_b) I3,   g the rest shape-function gradients.
+// It is symmetric positive semi-definite and sums to zero over a row (translation invariant).
+// Returns the 3x3 matrix of the scalars A g_a' σ⁺ g_b.
+Eigen::Matrix3d MembraneGeometricStiffness(const MembraneElement& e, const Matrix32d& R,
+                                           const Vector9d& x,
+                                           const Eigen::Matrix3d& elasticity) noexcept;
+
 }  // namespace fabric::sim

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Dense>  // cross products are used on mesh data
 
 #include "fabric/common/result.h"
 
@@ -22,8 +22,8 @@ struct TriangleMesh {
 
 // A size[0] x size[1] metre rectangle in the z = 0 plane, one corner at the origin, x along the
 // warp, with nx x ny vertices; vertex (i, j) has index i + nx * j. Cells are split along
-// alternating diagonals (a "union jack" pattern) so neither diagonal is favoured, which keeps
-// shear and bending symmetric under mirroring.
+// diagonals that alternate from row to row, so neither diagonal is favoured: mirroring the
+// grid gives the same triangulation shifted by one row.
 Result<TriangleMesh> MakeGrid(double size_x, double size_y, int nx, int ny);
 
 // Reads vertices ("v") and faces ("f", polygons are fanned into triangles) from a Wavefront

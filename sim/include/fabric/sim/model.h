@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Dense>  // cross products and small inverses are used throughout sim
 
 #include "fabric/sim/material.h"
 #include "fabric/common/result.h"
@@ -62,6 +62,7 @@ struct Model {
   Eigen::Vector3d gravity;          // m/s²
   SolverOptions solver;
   Material material;
+  Eigen::Matrix3d elasticity;  // the material's plane-stress tensor C, N/m (Voigt)
   Components components;
 
   std::vector<Eigen::Vector3d> rest_positions;  // (nv)

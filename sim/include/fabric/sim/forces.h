@@ -1,0 +1,23 @@
+// The forces of a state and their Jacobian, as the step evaluates them: co-rotational membrane,
+// quadratic bending and gravity (viscous forces depend on velocity and are added by the step).
+#pragma once
+
+#include "fabric/sim/model.h"
+#include "fabric/sim/state.h"
+
+namespace fabric::sim {
+
+enum class RotationUpdate { kRecompute, kFrozen };
+enum class Tangent {
+  kWithGeometric,  // K_m + K_g: what the step solves with
+  kCorotational,   // K_m only, the exact derivative with the rotation frozen (for tests)
+};
+
+// Fills state.force (N) with the elastic, bending and gravitational forces at state.x and
+// state.stiffness_blocks with the membrane blocks R K R' (+ K_g), so that the step's tangent
+// is ∂f/∂x ≈ -(K_m + K_g + K_b ⊗ I3). kRecompute takes each triangle's rotation from the
+// polar decomposition at state.x and stores it; kFrozen keeps state.rotation.
+void ComputeForces(const Model& model, State& state, RotationUpdate rotations,
+                   Tangent tangent = Tangent::kWithGeometric) noexcept;
+
+}  // namespace fabric::sim

@@ -1,0 +1,59 @@
+// Small scene builders shared by the sim tests.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "fabric/sim/model.h"
+#include "fabric/sim/energy.h"
+#include "fabric/sim/state.h"
+#include "fabric/sim/step.h"
+
+namespace fabric::sim::testing {
+
+inline Material ClothMaterial(bool bending = true) {
+  Material m;
+  m.density = 0.2;
+  m.stretch = {500.0, 400.0, 40.0, 0.3};
+  if (bending) m.bend = BendingRigidity{1.5e-5, 1.2e-5};
+  return m;
+}
+
+inline SceneSpec GridScene(double sx, double sy, int nx, int ny, const Material& material) {
+  SceneSpec spec;
+  auto grid = MakeGrid(sx, sy, nx, ny);
+  EXPECT_TRUE(grid.ok()) << grid.error();
+  spec.mesh = grid.value();
+  spec.material = material;
+  return spec;
+}
+
+inline void PinEdges(SceneSpec& spec, std::initializer_list<GridEdge> edges) {
+  for (GridEdge e : edges) {
+    for (int v : GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
+  }
+  std::sort(spec.pinned.begin(), spec.pinned.end());
+  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
+}
+
+inline Model CompileOrDie(const SceneSpec& spec) {
+  auto model = Compile(spec);
+  EXPECT_TRUE(model.ok()) << model.error();
+  return std::move(model.value());
+}
+
+}  // namespace fabric::sim::testing
+
+namespace fabric::sim::testing {
+
+// Steps until every vertex is slower than `speed` for 20 consecutive steps.
+inline bool RunToRest(const Model& m, State& s, double speed, long max_steps) {
+  int calm = 0;
+  for (long k = 0; k < max_steps; ++k) {
+    if (Step(m, s) == StepStatus::kNonFinite) return false;
+    calm = MaxSpeed(s) < speed ? calm + 1 : 0;
+    if (calm >= 20) return true;
+  }
+  return false;
+}
+
+}  // namespace fabric::sim::testing

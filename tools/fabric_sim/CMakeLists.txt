@@ -1,0 +1,5 @@
+add_library(fabric_sim_run run.cc report.cc)
+target_include_directories(fabric_sim_run PUBLIC .)
+target_link_libraries(fabric_sim_run PUBLIC fabric::scene fabric::sim PRIVATE fabric_warnings)
+add_executable(fabric-sim main.cc)
+target_link_libraries(fabric-sim PRIVATE fabric_sim_run fabric_warnings)
