@@ -1,6 +1,7 @@
 # fabric::sim — the cloth solver. Depends on Eigen (and CHOLMOD for the reference solver) only.
 add_library(fabric_sim
   src/bending.cc
+  src/contact.cc
   src/energy.cc
   src/forces.cc
   src/material.cc

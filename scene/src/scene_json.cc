@@ -103,8 +103,23 @@ Result<sim::SceneSpec> SceneFromJson(const nlohmann::json& j, const std::string&
       spec.solver.linear_solver = *type;
     }
   }
-  if (j.contains("fingers") && !j["fingers"].empty()) {
-    return Error{"fingers: fingertip contact is not built into this version of the solver yet"};
+  if (j.contains("fingers")) {
+    for (const auto& f : j["fingers"]) {
+      sim::FingerSpec finger;
+      finger.name = f["name"].get<std::string>();
+      finger.radius = f["radius"].get<double>();
+      for (const auto& key : f["path"]) {
+        finger.path.push_back({key[0].get<double>(), Eigen::Vector3d(key[1].get<double>(), key[2].get<double>(),
+                                                                     key[3].get<double>())});
+      }
+      if (f.contains("friction")) {
+        finger.friction_static = f["friction"].value("static", 0.0);
+        finger.friction_kinetic = f["friction"].value("kinetic", finger.friction_static);
+      }
+      finger.restitution = f.value("restitution", 0.0);
+      finger.grip = f.value("grip", 0.0);
+      spec.fingers.push_back(std::move(finger));
+    }
   }
 
   std::string error;

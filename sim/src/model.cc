@@ -94,6 +94,7 @@ std::vector<std::string> Components::Names() const {
   if (bending_damping) names.push_back("bending_damping");
   if (gravity) names.push_back("gravity");
   if (pins) names.push_back("pins");
+  if (fingers) names.push_back("fingers");
   return names;
 }
 
@@ -156,6 +157,8 @@ Result<Model> Compile(const SceneSpec& spec) {
   m.components.membrane_damping = spec.material.damping.stretch > 0.0;
   m.components.gravity = spec.gravity.squaredNorm() > 0.0;
   m.components.pins = !m.pinned.empty();
+  m.fingers = spec.fingers;
+  m.components.fingers = !m.fingers.empty();
   if (spec.material.bend && (spec.material.bend->warp > 0.0 || spec.material.bend->weft > 0.0)) {
     m.components.bending = true;
     m.components.bending_damping = spec.material.damping.bend > 0.0;

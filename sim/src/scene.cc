@@ -52,6 +52,13 @@ bool SceneSpec::IsValid(std::string* error) const {
   if (!gravity.allFinite() || gravity.norm() > 1000.0) {
     return fail("gravity must be a finite vector of at most 1000 m/s^2");
   }
+  if (fingers.size() > 2) return fail("fingers: at most two fingertips (index and thumb)");
+  for (const FingerSpec& f : fingers) {
+    if (!f.IsValid(error)) return false;
+  }
+  if (fingers.size() == 2 && fingers[0].name == fingers[1].name) {
+    return fail("fingers: two fingertips named '" + fingers[0].name + "'");
+  }
   const int nv = static_cast<int>(mesh.positions.size());
   for (size_t k = 0; k < pinned.size(); ++k) {
     if (pinned[k] < 0 || pinned[k] >= nv) {

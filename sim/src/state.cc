@@ -57,6 +57,17 @@ State MakeState(const Model& model) {
   s.pcg_c = Eigen::VectorXd::Zero(n);
   s.pcg_q = Eigen::VectorXd::Zero(n);
   s.pcg_s = Eigen::VectorXd::Zero(n);
+  if (model.components.fingers) {
+    s.fingers.resize(model.fingers.size());
+    for (size_t k = 0; k < model.fingers.size(); ++k) {
+      s.fingers[k].contacts.reserve(nv);
+      s.fingers[k].grip = model.fingers[k].grip;
+    }
+    s.contact.assign(nv, VertexContact{});
+    s.contact_vertices.reserve(nv);
+    s.friction = Eigen::VectorXd::Zero(n);
+    SetFingersFromPaths(model, s);
+  }
 #if FABRIC_WITH_SUITESPARSE
   if (model.solver.linear_solver == LinearSolverType::kCholmod) {
     s.cholmod = std::make_shared<CholmodSolver>(model);

@@ -1,6 +1,7 @@
 #include "fabric/sim/step.h"
 
 #include "cholmod_solver.h"
+#include "contact.h"
 #include "fabric/config.h"
 #include "fabric/sim/forces.h"
 #include "system.h"
@@ -27,7 +28,10 @@ StepStatus Step(const Model& model, State& state) noexcept {
   state.bending_coeff = c.bending ? h * model.material.damping.bend + h * h : 0.0;
 
   // forces at the start of the step: membrane, bending, gravity
+  // fingertips first: contact vertices are moved onto the spheres before the forces
+  if (c.fingers) internal::DetectContacts(model, state);
   ComputeForces(model, state, RotationUpdate::kRecompute);
+  if (c.fingers) internal::ApplyFriction(model, state);
   // b = h (f0 + h ∂f/∂x v0) with the viscous forces -τ K v folded in: -(h τ + h²) K v0
   state.rhs = h * state.force;
   internal::AddMembraneProduct(model, state, -state.membrane_coeff, state.v, state.rhs);
@@ -39,8 +43,11 @@ StepStatus Step(const Model& model, State& state) noexcept {
     internal::AddBendingProduct(model, -model.material.damping.bend, state.v, state.force);
   }
 
-  // constraints: pins (fingers add theirs before the solve)
+  if (c.fingers) state.rhs += h * state.friction;
+
+  // constraints: pins, then the fingertip contacts
   ResetFilterToPins(model, state);
+  if (c.fingers) internal::ApplyContactFilter(model, state);
 
   // solve A dv = b under the filter
   if (!model.solver.warm_start) state.dv.setZero();
@@ -76,13 +83,14 @@ StepStatus Step(const Model& model, State& state) noexcept {
   }
 
   // constraint reactions: λ = (I - S)(A dv - b), the force is λ / h
-  if (c.pins) {
+  if (c.pins || c.fingers) {
     internal::MultiplySystem(model, state, state.dv, state.residual_full);
     state.residual_full -= state.rhs;
     state.reaction = state.residual_full;
     internal::ApplyComplementFilter(state, state.reaction);
     state.reaction /= h;
   }
+  if (c.fingers) internal::FinishContacts(model, state);
 
   // velocity and position update
   state.v += state.dv;

@@ -29,7 +29,9 @@ Commands:
           the model's components, PCG iteration statistics, step time statistics (median,
           p99, max in microseconds), energies (kinetic, elastic, bending, gravitational, in J)
           and the pin reactions (the force each pin exerts on the cloth, total and per pinned
-          vertex, in N) with the balance against the cloth's weight.
+          vertex, in N), each finger's force (the force the cloth exerts on the fingertip, the
+          one a user feels: final, over time, and the contacting vertices) and the balance
+          pins + weight - fingers.
   check   Validates and compiles the scene, then prints its size and components.
 
 Options:
@@ -161,8 +163,17 @@ int main(int argc, char** argv) {
               en["gravitational"].get<double>());
   if (!model->pinned.empty()) {
     const auto& pt = report["pins"]["total"];
-    std::printf("pin reactions (N): total (%.6g, %.6g, %.6g); weight balance error %.3g %%\n", pt[0].get<double>(),
-                pt[1].get<double>(), pt[2].get<double>(), 100.0 * report["balance"]["relative"].get<double>());
+    std::printf("pin reactions (N): total (%.6g, %.6g, %.6g)\n", pt[0].get<double>(), pt[1].get<double>(),
+                pt[2].get<double>());
+  }
+  for (const auto& f : report["fingers"]) {
+    std::printf("finger %s: force on the finger (%.6g, %.6g, %.6g) N, %zu vertices in contact\n",
+                f["name"].get<std::string>().c_str(), f["force"][0].get<double>(), f["force"][1].get<double>(),
+                f["force"][2].get<double>(), f["contacts"].size());
+  }
+  if (!model->pinned.empty() || !model->fingers.empty()) {
+    std::printf("balance pins + weight - fingers: %.3g %% of the weight\n",
+                100.0 * report["balance"]["relative"].get<double>());
   }
   if (summary.rejected > 0) std::printf("WARNING: %ld steps were rejected (see last_status)\n", summary.rejected);
 

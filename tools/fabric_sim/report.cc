@@ -62,7 +62,27 @@ nlohmann::json BuildReport(const std::string& scene_path, const sim::Model& mode
   const Eigen::Vector3d weight = model.total_mass() * model.gravity;
   r["weight"] = Vec(weight);
   r["pins"] = {{"total", Vec(pin_total)}, {"vertices", std::move(per_vertex)}, {"unit", "N"}};
-  const Eigen::Vector3d imbalance = pin_total + weight;
+
+  // fingers: the force the cloth exerts on each (what the user feels)
+  Eigen::Vector3d finger_total = Eigen::Vector3d::Zero();
+  nlohmann::json fingers = nlohmann::json::array();
+  for (size_t k = 0; k < model.fingers.size(); ++k) {
+    const sim::FingerState& f = state.fingers[k];
+    finger_total += f.force;
+    nlohmann::json history = nlohmann::json::array();
+    for (const auto& sample : summary.finger_force[k]) history.push_back(sample);
+    fingers.push_back({{"name", model.fingers[k].name},
+                       {"radius", model.fingers[k].radius},
+                       {"center", Vec(f.center)},
+                       {"force", Vec(f.force)},
+                       {"contacts", f.contacts},
+                       {"sticking", f.num_sticking},
+                       {"pinched", f.num_pinched},
+                       {"force_history", {{"columns", {"t", "fx", "fy", "fz"}}, {"samples", std::move(history)}}}});
+  }
+  r["fingers"] = std::move(fingers);
+  // pins + weight - finger forces = 0 for a cloth at rest
+  const Eigen::Vector3d imbalance = pin_total + weight - finger_total;
   r["balance"] = {{"residual", Vec(imbalance)},
                   {"relative", weight.norm() > 0 ? imbalance.norm() / weight.norm() : 0.0}};
   return r;

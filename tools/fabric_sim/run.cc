@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "fabric/sim/contact.h"
 #include "fabric/sim/energy.h"
 #include "fabric/sim/step.h"
 
@@ -27,7 +28,9 @@ RunSummary RunScene(const sim::Model& model, sim::State& state, const RunOptions
   summary.iterations.reserve(summary.step_us.capacity());
   long calm = 0;
   auto last_report = Clock::now();
+  summary.finger_force.resize(model.fingers.size());
   for (long k = 0; k < cap; ++k) {
+    sim::SetFingersFromPaths(model, state);
     const auto t0 = Clock::now();
     const sim::StepStatus status = sim::Step(model, state);
     const auto t1 = Clock::now();
@@ -36,6 +39,12 @@ RunSummary RunScene(const sim::Model& model, sim::State& state, const RunOptions
     if (status == sim::StepStatus::kNotConverged) ++summary.not_converged;
     if (status == sim::StepStatus::kIndefinite || status == sim::StepStatus::kNonFinite) ++summary.rejected;
     ++summary.steps;
+    if (summary.steps % summary.finger_sample_every == 0) {
+      for (size_t f = 0; f < state.fingers.size(); ++f) {
+        const Eigen::Vector3d& force = state.fingers[f].force;
+        summary.finger_force[f].push_back({state.time, force.x(), force.y(), force.z()});
+      }
+    }
     if (options.until_rest) {
       calm = sim::MaxSpeed(state) < options.rest_speed ? calm + 1 : 0;
       if (calm >= options.rest_window) {

@@ -1,6 +1,7 @@
 // Runs a compiled scene for a number of steps or until rest, timing every step.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct RunSummary {
   std::vector<int> iterations;   // PCG iterations of each step
   long not_converged = 0;
   long rejected = 0;
+  // per finger, sampled every `finger_sample_every` steps: time and force on the finger
+  int finger_sample_every = 10;
+  std::vector<std::vector<std::array<double, 4>>> finger_force;
 };
 
 // `progress` (may be empty) is called about once a second with the steps done so far.

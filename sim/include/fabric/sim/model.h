@@ -52,6 +52,7 @@ struct Components {
   bool bending_damping = false;
   bool gravity = false;
   bool pins = false;
+  bool fingers = false;
   std::vector<std::string> Names() const;
 };
 
@@ -75,6 +76,8 @@ struct Model {
   // Bending: the constant Hessian K_b of the quadratic bending energy ½ x' (K_b ⊗ I3) x,
   // in N/m. Empty (no rows) when the scene has no bending.
   ScalarCsr bending;
+
+  std::vector<FingerSpec> fingers;     // fingertip spheres (empty: no contact code runs)
 
   std::vector<int> pinned;             // sorted vertex indices
   std::vector<std::uint8_t> is_pinned;  // (nv)

@@ -31,6 +31,23 @@ enum class StepStatus {
 };
 const char* ToString(StepStatus status);
 
+enum class ContactMode : std::uint8_t { kNone = 0, kSlide = 1, kStick = 2 };
+enum class ContactKind : std::uint8_t {
+  kSingle = 0,  // one finger: the tangent plane is free
+  kPinch = 1,   // both fingers with nearly opposite normals: the plane between them is free
+  kWedge = 2,   // both fingers: only the line both tangent planes leave is free
+};
+
+// Contact of one vertex, kept from step to step for friction and release.
+struct VertexContact {
+  std::uint8_t mask = 0;  // bit k set: touching finger k
+  ContactMode mode = ContactMode::kNone;
+  ContactKind kind = ContactKind::kSingle;
+  Eigen::Vector3d normal[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // outward, per finger
+  double normal_force = 0.0;  // compressive normal reaction of the last step, N (both faces of a pinch)
+  Eigen::Vector3d slip = Eigen::Vector3d::Zero();  // tangential velocity relative to the finger, m/s
+};
+
 struct SolveStats {
   int iterations = 0;
   double initial_residual = 0.0;  // sqrt(r0' P r0)
@@ -66,8 +83,11 @@ struct State {
   std::vector<Eigen::Matrix3d> precond;  // inverse diagonal blocks   (nv)
   Eigen::VectorXd pcg_r, pcg_c, pcg_q, pcg_s;  // (3 nv)
 
-  // fingertips, one per model finger (empty in a scene without fingers)
+  // fingertips, one per model finger (all empty in a scene without fingers)
   std::vector<FingerState> fingers;
+  std::vector<VertexContact> contact;  // (nv)
+  std::vector<int> contact_vertices;   // vertices in contact this step (capacity nv)
+  Eigen::VectorXd friction;            // kinetic friction on the cloth this step, N  (3 nv)
 
   SolveStats last_solve;
   StepStatus last_status = StepStatus::kOk;
