@@ -94,7 +94,7 @@ Result<sim::SceneSpec> SceneFromJson(const nlohmann::json& j, const std::string&
   if (j.contains("solver")) {
     const auto& s = j["solver"];
     if (s.contains("tolerance")) spec.solver.tolerance = s["tolerance"].get<double>();
-    if (s.contains("absolute_tolerance")) spec.solver.absolute_tolerance = s["absolute_tolerance"].get<double>();
+    if (s.contains("velocity_tolerance")) spec.solver.velocity_tolerance = s["velocity_tolerance"].get<double>();
     if (s.contains("max_iterations")) spec.solver.max_iterations = s["max_iterations"].get<int>();
     if (s.contains("warm_start")) spec.solver.warm_start = s["warm_start"].get<bool>();
     if (s.contains("linear_solver")) {

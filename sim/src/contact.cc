@@ -298,7 +298,8 @@ void FinishContacts(const Model& model, State& state) noexcept {
         const int pusher = along >= 0.0 ? 0 : 1;
         state.fingers[pusher].force -= along * a;
         const Eigen::Vector3d rest = total - along * a;
-        for (int k = 0; k < 2; ++k) state.fingers[k].force -= 0.5 * rest - grip_per_vertex * vc.normal[k];
+        // the squeezed cloth pushes each finger back towards its own centre (-n_k)
+        for (int k = 0; k < 2; ++k) state.fingers[k].force -= 0.5 * rest + grip_per_vertex * vc.normal[k];
         normal = std::abs(along) + 2.0 * grip_per_vertex;
         tangential = f - along * a;
         break;

@@ -98,12 +98,6 @@ std::vector<std::string> Components::Names() const {
   return names;
 }
 
-double Model::total_mass() const {
-  double m = 0.0;
-  for (double mi : mass) m += mi;
-  return m;
-}
-
 Result<Model> Compile(const SceneSpec& spec) {
   std::string error;
   if (!spec.IsValid(&error)) return Error{error};
@@ -139,7 +133,10 @@ Result<Model> Compile(const SceneSpec& spec) {
     for (int k = 0; k < 3; ++k) m.vertex_area[tri[k]] += areas[k];
   }
   m.mass.resize(m.num_vertices);
-  for (int i = 0; i < m.num_vertices; ++i) m.mass[i] = spec.material.density * m.vertex_area[i];
+  for (int i = 0; i < m.num_vertices; ++i) {
+    m.mass[i] = spec.material.density * m.vertex_area[i];
+    m.mass_sum += m.mass[i];
+  }
 
   // sparsity pattern and each triangle's scatter slots
   m.pattern = MakePattern(m.num_vertices, m.triangles);

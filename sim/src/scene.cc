@@ -28,8 +28,8 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0)) {
     return fail("solver.tolerance must lie between 0 and 1 (relative residual)");
   }
-  if (!(std::isfinite(absolute_tolerance) && absolute_tolerance >= 0.0)) {
-    return fail("solver.absolute_tolerance must be finite and non-negative");
+  if (!(std::isfinite(velocity_tolerance) && velocity_tolerance >= 0.0)) {
+    return fail("solver.velocity_tolerance must be a finite non-negative speed (m/s)");
   }
   if (max_iterations < 1 || max_iterations > 100000) {
     return fail("solver.max_iterations must be between 1 and 100000");

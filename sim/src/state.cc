@@ -11,6 +11,7 @@ const char* ToString(StepStatus status) {
     case StepStatus::kNotConverged: return "not_converged";
     case StepStatus::kIndefinite: return "indefinite";
     case StepStatus::kNonFinite: return "non_finite";
+    case StepStatus::kDiverged: return "diverged";
   }
   return "?";
 }

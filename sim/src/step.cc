@@ -19,6 +19,9 @@ namespace {
 
 bool AllFinite(const Eigen::VectorXd& v) noexcept { return v.allFinite(); }
 
+// no cloth gains 1000 m/s in one step: a solve that says so has failed
+constexpr double kMaxVelocityChange = 1e3;
+
 }  // namespace
 
 StepStatus Step(const Model& model, State& state) noexcept {
@@ -72,8 +75,9 @@ StepStatus Step(const Model& model, State& state) noexcept {
       status = StepStatus::kNotConverged;
     }
   }
-  if (status != StepStatus::kIndefinite && !AllFinite(state.dv)) status = StepStatus::kNonFinite;
-  if (status == StepStatus::kIndefinite || status == StepStatus::kNonFinite) {
+  if (!Rejected(status) && !AllFinite(state.dv)) status = StepStatus::kNonFinite;
+  if (!Rejected(status) && state.dv.cwiseAbs().maxCoeff() > kMaxVelocityChange) status = StepStatus::kDiverged;
+  if (Rejected(status)) {
     // reject: positions and velocities stay as they were, the warm start is dropped
     state.dv.setZero();
     state.reaction.setZero();

@@ -96,10 +96,23 @@ SolveStats SolvePcg(const Model& model, State& state) noexcept {
     for (int i = 0; i < nv; ++i) out.segment<3>(3 * i).noalias() = state.precond[i] * in.segment<3>(3 * i);
   };
 
-  // dv = S y0 + (I - S) z: keep the warm start in the free directions, prescribe z elsewhere
-  ApplyFilter(state, dv);
+  // the tolerance is relative to the residual of a zero guess, S (b - A (I - S) z), as in
+  // Baraff & Witkin: a good warm start then needs few iterations instead of having to shrink
+  // its own small residual by the same factor
   q = state.z;
   ApplyComplementFilter(state, q);
+  if (q.squaredNorm() > 0.0) {
+    MultiplySystem(model, state, q, s);
+    r = state.rhs - s;
+  } else {
+    r = state.rhs;
+  }
+  ApplyFilter(state, r);
+  precondition(r, c);
+  const double delta0 = r.dot(c);
+
+  // dv = S y0 + (I - S) z: keep the warm start in the free directions, prescribe z elsewhere
+  ApplyFilter(state, dv);
   dv += q;
 
   // r = S (b - A dv);  c = S P r;  δ = r'c
@@ -111,13 +124,17 @@ SolveStats SolvePcg(const Model& model, State& state) noexcept {
   double delta = r.dot(c);
 
   SolveStats stats;
-  stats.initial_residual = std::sqrt(std::max(delta, 0.0));
-  if (!(delta >= 0.0)) {  // negative or NaN: A is not positive definite
+  stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
+  if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
     stats.indefinite = true;
     return stats;
   }
   const double tol2 = model.solver.tolerance * model.solver.tolerance;
-  const double stop = std::max(tol2 * delta, model.solver.absolute_tolerance * model.solver.absolute_tolerance);
+  // the floor never goes below round-off: 1e-12 m/s over the cloth (with none, a state at
+  // rest, whose b is round-off itself, made the PCG chase noise for thousands of iterations)
+  const double v_floor = std::max(model.solver.velocity_tolerance, 1e-12);
+  const double floor = model.total_mass() * v_floor * v_floor;
+  const double stop = std::max(tol2 * delta0, floor);
   int k = 0;
   while (delta > stop && k < model.solver.max_iterations) {
     MultiplySystem(model, state, c, q);

@@ -45,6 +45,7 @@ StripResult SagStrip(int nx, int ny) {
   testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus});
   spec.dt = 0.01;
   spec.solver.tolerance = 1e-10;
+  spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 5000;
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);

@@ -13,6 +13,7 @@ TEST(Cholmod, AgreesWithATightPcgOnEveryStep) {
     spec.material.damping = {0.002, 0.001};
     spec.solver.linear_solver = type;
     spec.solver.tolerance = 1e-12;
+    spec.solver.velocity_tolerance = 0.0;
     spec.solver.max_iterations = 5000;
     return testing::CompileOrDie(spec);
   };

@@ -34,6 +34,7 @@ PressResult Press(double depth) {
   spec.dt = 0.005;
   spec.material.damping.stretch = 0.01;
   spec.solver.tolerance = 1e-9;
+  spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 3000;
   FingerSpec f = Finger("index", {0.1, 0.1, 0.02});
   f.path = {{0.0, {0.1, 0.1, 0.012}}, {0.2, {0.1, 0.1, 0.008 - depth}}};
@@ -75,6 +76,7 @@ TEST(Contact, ClothRestingOnASphereLoadsItWithItsWeight) {
   spec.dt = 0.005;
   spec.material.damping = {0.02, 0.05};
   spec.solver.tolerance = 1e-9;
+  spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 3000;
   FingerSpec f = Finger("index", {0.015, 0.015, -0.0079}, 1.0);
   f.radius = 0.008;
@@ -106,6 +108,14 @@ double PinchDrop(double mu) {
     if (s.fingers[0].num_pinched > 0) ++pinched_steps;
   }
   EXPECT_GT(pinched_steps, 0);
+  if (mu > 0.0) {
+    // the squeezed cloth pushes the index up (+z) and the thumb down, by the grip each, and
+    // they share its weight
+    EXPECT_NEAR(s.fingers[0].force.z(), 1.0, 1e-6);
+    EXPECT_NEAR(s.fingers[1].force.z(), -1.0, 1e-6);
+    const double weight = m.total_mass() * 9.81;
+    EXPECT_NEAR(s.fingers[0].force.y() + s.fingers[1].force.y(), -weight, 1e-3 * weight);
+  }
   const int top = 4 + 9 * 7;
   return m.rest_positions[top].y() - s.x[3 * top + 1];
 }

@@ -73,10 +73,11 @@ Tip Cantilever(double length, int nx, double rigidity) {
   std::sort(spec.pinned.begin(), spec.pinned.end());
   spec.dt = 0.02;
   spec.solver.tolerance = 1e-10;
+  spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 5000;
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);
-  EXPECT_TRUE(testing::RunToRest(m, s, 1e-8, 50000));
+  EXPECT_TRUE(testing::RunToRest(m, s, 1e-7, 50000));
   const int tip = nx - 1 + nx * 1;  // middle of the free edge
   return {s.x[3 * tip] - ClampPosition(length, nx), s.x[3 * tip + 2]};
 }

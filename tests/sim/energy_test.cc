@@ -26,6 +26,7 @@ SceneSpec FreeCloth() {
   auto spec = testing::GridScene(0.1, 0.1, 12, 12, testing::ClothMaterial());
   spec.gravity.setZero();
   spec.solver.tolerance = 1e-10;
+  spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 2000;
   return spec;
 }

@@ -15,6 +15,7 @@ TEST_P(PinBalance, ReactionsOfAHangingClothBalanceItsWeight) {
   testing::PinEdges(spec, {GridEdge::kYPlus});
   spec.dt = 0.01;
   spec.solver.tolerance = 1e-9;
+  spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 3000;
   spec.solver.linear_solver = GetParam() ? LinearSolverType::kCholmod : LinearSolverType::kPcg;
   spec.material.damping.stretch = 0.01;

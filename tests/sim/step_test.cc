@@ -47,6 +47,18 @@ TEST(Step, RejectsANonFiniteStateAndLeavesItUnchanged) {
   EXPECT_TRUE(s.dv.allFinite());
 }
 
+TEST(Step, RejectsADivergedSolveAndLeavesTheStateUnchanged) {
+  auto spec = testing::GridScene(0.1, 0.1, 6, 6, testing::ClothMaterial());
+  const Model m = testing::CompileOrDie(spec);
+  State s = MakeState(m);
+  s.v[7] = 5e6;  // finite but absurd: the next velocity change is beyond any cloth
+  s.x[3 * 10] += 0.05;
+  const Eigen::VectorXd x_before = s.x, v_before = s.v;
+  EXPECT_EQ(Step(m, s), StepStatus::kDiverged);
+  EXPECT_TRUE(s.x == x_before && s.v == v_before);
+  EXPECT_TRUE(Rejected(s.last_status));
+}
+
 TEST(Step, FlagsASolveThatHitsTheIterationCap) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial());
   testing::PinEdges(spec, {GridEdge::kYPlus});

@@ -49,7 +49,7 @@ namespace fabric::sim::testing {
 inline bool RunToRest(const Model& m, State& s, double speed, long max_steps) {
   int calm = 0;
   for (long k = 0; k < max_steps; ++k) {
-    if (Step(m, s) == StepStatus::kNonFinite) return false;
+    if (Rejected(Step(m, s))) return false;
     calm = MaxSpeed(s) < speed ? calm + 1 : 0;
     if (calm >= 20) return true;
   }

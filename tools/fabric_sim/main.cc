@@ -19,7 +19,7 @@ constexpr const char* kHelp = R"(fabric-sim — run a fabrichand cloth scene hea
 
 Usage:
   fabric-sim run SCENE.json (--steps N | --until-rest [--rest-speed V] [--max-steps N])
-                 [--output OUT.json] [--quiet]
+                 [--settle] [--output OUT.json] [--quiet]
   fabric-sim check SCENE.json
   fabric-sim --help | --version
 
@@ -39,6 +39,9 @@ Options:
   --until-rest      Step until every vertex is slower than the rest speed for 50 steps.
   --rest-speed V    Rest speed for --until-rest in m/s (default 1e-4).
   --max-steps N     Give up on --until-rest after N steps (default 200000; exit status 3).
+  --settle          First let the cloth come to rest with the fingers held at the start of
+                    their paths (up to --max-steps steps), then start the clock: the run
+                    measures interaction with a draped cloth, as a haptic session does.
   --output OUT.json Write the full result there (default: a summary on stdout only).
   --quiet           No progress lines on stderr.
 
@@ -87,7 +90,7 @@ int main(int argc, char** argv) {
 
   fabric::tools::RunOptions options;
   std::string output;
-  bool quiet = false, have_steps = false;
+  bool quiet = false, have_steps = false, settle = false;
   for (size_t k = 2; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&](const char* name) -> const std::string* {
@@ -113,6 +116,8 @@ int main(int argc, char** argv) {
       output = *v;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--settle") {
+      settle = true;
     } else {
       return Usage("unknown option '" + a + "'");
     }
@@ -139,6 +144,14 @@ int main(int argc, char** argv) {
   if (command == "check") return 0;
 
   fabric::sim::State state = fabric::sim::MakeState(*model);
+  if (settle) {
+    const long taken = fabric::tools::Settle(*model, state, options.rest_speed, options.max_steps);
+    if (taken < 0) {
+      std::cerr << "fabric-sim: the cloth did not come to rest within " << options.max_steps << " steps\n";
+      return 3;
+    }
+    std::cout << "settled in " << taken << " steps\n";
+  }
   const long planned = options.until_rest ? options.max_steps : options.steps;
   auto progress = [&](long done) {
     if (!quiet) {

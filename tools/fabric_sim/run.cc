@@ -19,6 +19,25 @@ double Percentile(std::vector<double> values, double p) {
   return values[lo] + (rank - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
+long Settle(const sim::Model& model, sim::State& state, double rest_speed, long max_steps) {
+  long calm = 0;
+  for (long k = 0; k < max_steps; ++k) {
+    for (size_t f = 0; f < model.fingers.size(); ++f) {
+      if (model.fingers[f].path.empty()) continue;
+      state.fingers[f].center = sim::PathPosition(model.fingers[f], 0.0);
+      state.fingers[f].velocity.setZero();
+    }
+    sim::Step(model, state);
+    calm = sim::MaxSpeed(state) < rest_speed ? calm + 1 : 0;
+    if (calm >= 50) {
+      state.time = 0.0;
+      state.steps = 0;
+      return k + 1;
+    }
+  }
+  return -1;
+}
+
 RunSummary RunScene(const sim::Model& model, sim::State& state, const RunOptions& options,
                     const std::function<void(long)>& progress) {
   using Clock = std::chrono::steady_clock;
@@ -37,7 +56,7 @@ RunSummary RunScene(const sim::Model& model, sim::State& state, const RunOptions
     summary.step_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     summary.iterations.push_back(state.last_solve.iterations);
     if (status == sim::StepStatus::kNotConverged) ++summary.not_converged;
-    if (status == sim::StepStatus::kIndefinite || status == sim::StepStatus::kNonFinite) ++summary.rejected;
+    if (sim::Rejected(status)) ++summary.rejected;
     ++summary.steps;
     if (summary.steps % summary.finger_sample_every == 0) {
       for (size_t f = 0; f < state.fingers.size(); ++f) {

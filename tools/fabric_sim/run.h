@@ -34,6 +34,12 @@ struct RunSummary {
 RunSummary RunScene(const sim::Model& model, sim::State& state, const RunOptions& options,
                     const std::function<void(long)>& progress);
 
+// Lets the cloth come to rest with every finger held still at the start of its path, then
+// sets the clock back to zero, so a run measures interaction with a draped cloth (a haptic
+// session starts that way) rather than its first fall. Returns the steps taken, or -1 when
+// it did not settle within max_steps.
+long Settle(const sim::Model& model, sim::State& state, double rest_speed, long max_steps);
+
 double Percentile(std::vector<double> values, double p);
 
 }  // namespace fabric::tools

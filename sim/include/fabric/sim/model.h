@@ -86,7 +86,8 @@ struct Model {
   int grid_nx = 0;
   int grid_ny = 0;
 
-  double total_mass() const;
+  double mass_sum = 0.0;  // total mass, kg
+  double total_mass() const { return mass_sum; }
 };
 
 // Builds the model. Fails with a message on an invalid scene or mesh.

@@ -21,8 +21,12 @@ const char* ToString(LinearSolverType type);
 Result<LinearSolverType> LinearSolverFromString(const std::string& name);
 
 struct SolverOptions {
-  double tolerance = 1e-6;          // relative: stop when r'Pr <= tolerance² r0'Pr0
-  double absolute_tolerance = 1e-15;  // floor on sqrt(r'Pr) (sqrt(J)), for near-rest states
+  double tolerance = 1e-6;  // relative: stop when r'Pr <= tolerance² b'Pb, with b the filtered
+                            // right-hand side (the residual of a zero guess, Baraff & Witkin)
+  // absolute floor, m/s: also stop once r'Pr <= M v², the energy norm of a velocity error of
+  // this size over the whole cloth (mass M). Near rest b is tiny and a purely relative test
+  // would chase nanometre motions; 1e-6 m/s moves a vertex 1 nm per millisecond step.
+  double velocity_tolerance = 1e-6;
   int max_iterations = 100;
   bool warm_start = true;  // start PCG from the previous step's velocity change
   LinearSolverType linear_solver = LinearSolverType::kPcg;

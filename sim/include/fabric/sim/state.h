@@ -28,8 +28,13 @@ enum class StepStatus {
   kNotConverged,  // PCG hit its iteration cap; the step was still taken
   kIndefinite,    // the system matrix was not positive definite: step rejected
   kNonFinite,     // a non-finite number appeared: step rejected, state left as before
+  kDiverged,      // the solve asked for a velocity change beyond 1000 m/s: step rejected
 };
 const char* ToString(StepStatus status);
+// True for the statuses whose step was not taken.
+inline bool Rejected(StepStatus s) {
+  return s == StepStatus::kIndefinite || s == StepStatus::kNonFinite || s == StepStatus::kDiverged;
+}
 
 enum class ContactMode : std::uint8_t { kNone = 0, kSlide = 1, kStick = 2 };
 enum class ContactKind : std::uint8_t {
@@ -50,7 +55,7 @@ struct VertexContact {
 
 struct SolveStats {
   int iterations = 0;
-  double initial_residual = 0.0;  // sqrt(r0' P r0)
+  double initial_residual = 0.0;  // sqrt(b' P b), the reference of the relative tolerance
   double final_residual = 0.0;    // sqrt(r' P r)
   bool converged = false;
   bool indefinite = false;  // a negative curvature (or NaN) showed A is not positive definite

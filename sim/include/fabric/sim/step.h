@@ -9,8 +9,8 @@
 namespace fabric::sim {
 
 // Advances the state by model.dt. Allocates nothing on the PCG path, throws nothing, does no
-// I/O. On kIndefinite or kNonFinite the state's positions and velocities are left as they
-// were and the warm start is cleared, so the caller can carry on or stop.
+// I/O. On kIndefinite, kNonFinite or kDiverged the state's positions and velocities are left
+// as they were and the warm start is cleared, so the caller can carry on or stop.
 StepStatus Step(const Model& model, State& state) noexcept;
 
 // Resets the constraint filter to the model's pins (the start of every step).
