@@ -1,0 +1,96 @@
+// The haptic loop's period allocates nothing: global operator new is replaced by a counting
+// one, and thousands of Tick calls with device packets flowing (and the recorder ring filling)
+// must not call it once. Its own binary, so the replacement touches no other test.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "fabric/client/haptic_loop.h"
+#include "fake_link.h"
+#include "test_scenes.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace fabric::client {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+TEST(NoAllocation, CountingHookSeesAnAllocation) {
+  // the hook works: without this the test below could pass for the wrong reason
+  g_allocations = 0;
+  g_counting = true;
+  auto* p = new std::vector<int>(100);
+  g_counting = false;
+  delete p;
+  EXPECT_GE(g_allocations.load(), 1);
+}
+
+TEST(NoAllocation, HapticLoopTickAllocatesNothing) {
+  testing::FakeLink link;
+  SpscQueue<TickRecord> records(1 << 13);
+  auto created = HapticLoop::Create(testing::SmallScene(), HapticOptions{}, &link, &records);
+  ASSERT_TRUE(created.ok()) << (created.ok() ? "" : created.error());
+  HapticLoop& loop = **created;
+  std::int64_t now = 1000 * kMs;
+  std::uint32_t seq = 0;
+  auto period = [&](int i) {
+    // a pressing motion, with a duplicate and a corrupt datagram now and then
+    const Eigen::Vector3d p(0.05, 0.05, 0.02 - 0.03 * (0.5 - 0.5 * std::cos(i * 0.005)));
+    const DeviceState s = testing::DeviceAt(seq++, p);
+    link.PushDevice(s);
+    if (i % 17 == 0) link.PushDevice(s);
+    if (i % 29 == 0) {
+      std::array<std::uint8_t, 7> junk{};
+      link.Push(junk);
+    }
+    loop.Tick(now);
+    now += kMs;
+  };
+  for (int i = 0; i < 200; ++i) period(i);  // warm-up outside the count
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 200; i < 3200; ++i) {
+    if (i % 1000 > 900) {  // silence: no packets
+      loop.Tick(now);
+      now += kMs;
+      continue;
+    }
+    period(i);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "allocations in 3000 haptic periods";
+  EXPECT_GT(loop.stats().watchdog_trips, 0);
+  EXPECT_GT(loop.link_counters().duplicate, 0u);
+  EXPECT_EQ(loop.stats().ticks, 3200);
+}
+
+}  // namespace
+}  // namespace fabric::client

@@ -1,0 +1,58 @@
+// The real-time helpers: the SPSC ring and the duration histogram.
+#include "fabric/client/spsc_queue.h"
+
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "fabric/client/histogram.h"
+
+namespace fabric::client {
+namespace {
+
+TEST(SpscQueue, NeverBlocksWhenFullAndKeepsOrderAcrossThreads) {
+  SpscQueue<int> q(4);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(q.Push(i));
+  EXPECT_FALSE(q.Push(99));  // full: refused, not waited for
+  int v = -1;
+  EXPECT_TRUE(q.Pop(v));
+  EXPECT_EQ(v, 0);
+
+  SpscQueue<long> ring(64);
+  constexpr long kN = 20000;
+  std::thread producer([&] {
+    for (long i = 0; i < kN;) {
+      if (ring.Push(i)) {
+        ++i;
+      } else {
+        std::this_thread::yield();  // full: the consumer needs the core (2-core CI)
+      }
+    }
+  });
+  long expected = 0;
+  while (expected < kN) {
+    long got;
+    if (ring.Pop(got)) {
+      ASSERT_EQ(got, expected);
+      ++expected;
+    } else {
+      std::this_thread::yield();
+    }
+  }
+  producer.join();
+}
+
+TEST(DurationHistogram, PercentilesAreBinUpperBounds) {
+  DurationHistogram h(1000, 100);  // 1 µs bins to 100 µs
+  for (int i = 1; i <= 1000; ++i) h.Add(i * 50);  // 0.05 .. 50 µs
+  EXPECT_EQ(h.count(), 1000u);
+  EXPECT_EQ(h.max_ns(), 50000);
+  EXPECT_EQ(h.Percentile(0.5), 26000);  // the 500th sample is 25 µs, in the bin [25, 26) µs
+  EXPECT_EQ(h.Percentile(1.0), 50000);
+  h.Add(5'000'000);  // overflow bin reports the maximum
+  EXPECT_EQ(h.Percentile(1.0), 5'000'000);
+  EXPECT_EQ(DurationHistogram().Percentile(0.5), 0);
+}
+
+}  // namespace
+}  // namespace fabric::client
