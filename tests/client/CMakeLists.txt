@@ -28,3 +28,10 @@ endif()
 
 fabric_add_test(client_loopback_test SOURCES loopback_test.cc LIBS fabric::client)
 target_compile_definitions(client_loopback_test PRIVATE ${client_test_defs})
+
+# the programs as a user runs them (help, bad input, a 2 s session between two processes)
+if(FABRIC_BUILD_TOOLS)
+  add_test(NAME client_cli_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE_DIR:fabric-client> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(client_cli_test PROPERTIES TIMEOUT 120)
+endif()
