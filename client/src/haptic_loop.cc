@@ -189,7 +189,8 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
 
   // newest device packet, watchdog
   ReceiveNewest(now_ns);
-  const bool fresh = have_device_ && now_ns - last_packet_ns_ <= static_cast<std::int64_t>(options_.guard.watchdog_timeout * 1e9);
+  const auto watchdog_ns = static_cast<std::int64_t>(options_.guard.watchdog_timeout * 1e9);
+  const bool fresh = have_device_ && now_ns - last_packet_ns_ <= watchdog_ns;
   if (!have_device_) flags |= kHostNoDevice;
   if (have_device_ && !fresh) {
     flags |= kHostWatchdog;
@@ -202,6 +203,13 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   }
   watchdog_expired_ = have_device_ && !fresh;
   guard_.UpdateGain(fresh, static_cast<double>(elapsed) * 1e-9);
+  // the loop itself stalled for longer than the watchdog (the OS took the core): the proxies
+  // lag a device that kept moving, so the force restarts from zero through the soft start
+  // instead of rendering that lag at full gain
+  if (tick_ > 0 && elapsed > watchdog_ns) {
+    ++stats_.stalls;
+    guard_.Trip();
+  }
 
   // virtual coupling: proxies follow the device (its last position, at rest, while silent).
   // The proxy advances by the real time since the last period, capped at four periods: after a

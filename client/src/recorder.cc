@@ -72,6 +72,7 @@ nlohmann::json SummaryJson(const SessionInfo& info, const HapticLoop& loop) {
       {"skipped_periods", s.skipped_periods},
       {"watchdog_trips", s.watchdog_trips},
       {"watchdog_ticks", s.watchdog_ticks},
+      {"stalls", s.stalls},
       {"rejected_steps", s.rejected_steps},
       {"recoveries", s.recoveries},
       {"not_converged_steps", s.not_converged_steps},

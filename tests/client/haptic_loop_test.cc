@@ -234,6 +234,31 @@ TEST(HapticLoop, CorruptPacketsAreCountedAndNeverActedOn) {
   }
 }
 
+TEST(HapticLoop, AStalledLoopRestartsTheForceFromZero) {
+  Fixture f;
+  std::uint32_t seq = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double t = i * 1e-3;
+    f.link.PushDevice(DeviceAt(seq++, Wiggle(t), WiggleRate(t)));
+    f.Tick();
+  }
+  ASSERT_GT(Force(f.Last(), 0).norm(), 0.0);
+  // the loop is not scheduled for 200 ms while the device moves on 2 cm: its packets wait in
+  // the socket, the newest is taken at once, and the lag must not be rendered at full force
+  f.now += 200 * kMs;
+  f.link.PushDevice(DeviceAt(seq++, Wiggle(0.4) + Eigen::Vector3d(0.02, 0, 0), WiggleRate(0.4)));
+  f.Tick();
+  EXPECT_EQ(f.loop->stats().stalls, 1);
+  EXPECT_EQ(Force(f.Last(), 0).norm(), 0.0);
+  // and it comes back within the soft start
+  for (int i = 0; i < 100; ++i) {
+    const double t = 0.4 + i * 1e-3;
+    f.link.PushDevice(DeviceAt(seq++, Wiggle(t) + Eigen::Vector3d(0.02, 0, 0), WiggleRate(t)));
+    f.Tick();
+  }
+  EXPECT_GT(Force(f.Last(), 0).norm(), 0.0);
+}
+
 TEST(HapticLoop, CreateChecksPassivityAndTheTimeStep) {
   FakeLink link;
   HapticOptions o;

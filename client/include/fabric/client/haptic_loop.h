@@ -71,6 +71,7 @@ struct LoopStats {
   std::int64_t skipped_periods = 0;  // deadlines passed over to get back on the grid
   std::int64_t watchdog_trips = 0;   // device-silent episodes
   std::int64_t watchdog_ticks = 0;   // periods spent with the device silent
+  std::int64_t stalls = 0;           // periods that began more than the watchdog after the last
   std::int64_t rejected_steps = 0;   // solves that failed (indefinite, non-finite)
   std::int64_t recoveries = 0;       // state restored from the checkpoint
   std::int64_t clamped_ticks = 0;
