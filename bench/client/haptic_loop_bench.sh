@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # Benchmark (not a test) of the 1 kHz haptic loop on the paper's figure-8 scene: fabric-client
 # against fabric-device-emulator over UDP on 127.0.0.1 for DURATION seconds (default 60),
-# the emulator playing SCRIPT (default circle, the paper's psychometric exploration).
+# the emulator playing SCRIPT (default circle, the paper's psychometric exploration), the solver
+# capped at ITERATIONS PCG iterations per step (default 20; 0 keeps the scene's 100).
 # Prints the achieved rate, step-time percentiles, deadline misses, period jitter and the
 # device-to-force latency, and the machine they were measured on.
 #
-#   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT]      (after building into build/)
+#   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS]   (after building into build/)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 duration=${1:-60}
 script=${2:-circle}
+iterations=${3:-20}
 bin=build/bin
 out=$(mktemp -d)
 port=$((20000 + RANDOM % 20000))
@@ -18,8 +20,8 @@ port=$((20000 + RANDOM % 20000))
   --record "$out/device.json" --record-every 100 > "$out/device.out" &
 emulator=$!
 sleep 0.3
-"$bin/fabric-client" haptic --scene examples/figure8.json --device "udp://127.0.0.1:$port" \
-  --duration "$duration" --record "$out/session.json" --record-every 100 --quiet
+"$bin/fabric-client" haptic --scene examples/figure8-press.json --device "udp://127.0.0.1:$port" \
+  --duration "$duration" --record "$out/session.json" --record-every 100 --max-iterations "$iterations" --quiet
 wait "$emulator"
 
 python3 - "$out/session.json" "$out/device.json" <<'PY'

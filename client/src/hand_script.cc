@@ -29,7 +29,7 @@ std::vector<std::string> ScriptNames() { return {kScriptNames.begin(), kScriptNa
 std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOptions& o, double t) {
   std::array<FingerTarget, kNumFingers> f;
   const double r = o.finger_radius;
-  const double top = r + 0.015;       // centre height with the sphere 15 mm clear of the rest plane
+  const double top = r + 0.015;       // centre height with the sphere 15 mm clear of the origin
   const double bottom = r - o.depth;  // sphere surface `depth` below it
   const double w = 2.0 * std::numbers::pi * 0.5;  // 0.5 Hz for strokes and circles
   // descend over the first second, then hold the depth

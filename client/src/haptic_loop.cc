@@ -36,6 +36,10 @@ bool HapticOptions::IsValid(std::string* error) const {
     if (error) *error = "workspace offset must be finite";
     return false;
   }
+  if (max_solver_iterations < 0) {
+    if (error) *error = "max solver iterations must be 0 (the scene's) or positive";
+    return false;
+  }
   if (max_datagrams_per_tick < 1) {
     if (error) *error = "max datagrams per tick must be at least 1";
     return false;
@@ -65,6 +69,12 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
     hi = hi.cwiseMax(p);
   }
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  if (options.max_solver_iterations > 0) {
+    spec.solver.max_iterations = std::min(spec.solver.max_iterations, options.max_solver_iterations);
+  }
+  // a finger the scene lacks takes the other finger's contact properties (one hand, one skin)
+  const sim::FingerSpec* scene_finger = spec.fingers.empty() ? nullptr : &spec.fingers.front();
+  const sim::FingerSpec skin = scene_finger ? *scene_finger : sim::FingerSpec{};
   std::array<Eigen::Vector3d, kNumFingers> park;
   for (int k = 0; k < kNumFingers; ++k) {
     park[k] = centre + Eigen::Vector3d(0.0, 0.0, hi.z() - centre.z() + 0.05 + 0.05 * k);
@@ -74,6 +84,9 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
       sim::FingerSpec finger;
       finger.name = kFingerNames[k];
       finger.radius = options.finger_radius;
+      finger.friction_static = skin.friction_static;
+      finger.friction_kinetic = skin.friction_kinetic;
+      finger.restitution = skin.restitution;
       finger.path.push_back(sim::Keyframe{0.0, park[k]});
       spec.fingers.push_back(finger);
     } else if (!it->path.empty()) {
@@ -147,6 +160,7 @@ bool HapticLoop::StepCloth(TickRecord& record) noexcept {
     if (j < 0) continue;
     state_.fingers[j].center = coupling_[k].proxy_position();
     state_.fingers[j].velocity = coupling_[k].proxy_velocity();
+    state_.fingers[j].grip = grip_[k];
   }
   const std::int64_t t0 = MonotonicNs();
   const sim::StepStatus status = sim::Step(model_, state_);
@@ -226,6 +240,16 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
     if (!tracked) continue;
     const Eigen::Vector3d velocity = fresh ? ToEigen(device_.velocity[k]) : Eigen::Vector3d::Zero();
     desired[k] = coupling_[k].Advance(record.device[k], velocity, cloth_force_[k], coupling_h);
+  }
+  // pinch squeeze for the solver: the part of each coupling force (on the proxy, -desired)
+  // that presses it towards the other finger; zero unless both fingers are tracked
+  const bool both = have_device_ && (device_.status & kTrackedBit[0]) && (device_.status & kTrackedBit[1]);
+  for (int k = 0; k < kNumFingers; ++k) {
+    grip_[k] = 0.0;
+    if (!both) continue;
+    const Eigen::Vector3d towards = coupling_[1 - k].proxy_position() - coupling_[k].proxy_position();
+    const double gap = towards.norm();
+    if (gap > 0.0) grip_[k] = std::clamp(-desired[k].dot(towards) / gap, 0.0, options_.guard.max_force);
   }
 
   // cloth step with the proxies as the fingertips

@@ -35,6 +35,7 @@ const std::vector<OptionSpec> kHapticOptions = {
     {"tactile-pitch-mm", "MM", "actuator pitch of the 5x6 arrays, >= 2.4 (default 2.5)"},
     {"finger-radius-mm", "MM", "radius of a fingertip the scene does not define (default 8)"},
     {"workspace-offset", "X,Y,Z", "added to device positions to get scene positions, m (default 0,0,0)"},
+    {"max-iterations", "N", "real-time budget: cap on the scene's PCG iterations per step (default: the scene's)"},
     {"quiet", "", "print nothing but errors"},
     {"help", "", "show this help"},
 };
@@ -97,6 +98,11 @@ int Haptic(int argc, char** argv) {
   auto offset = args.Vector("workspace-offset", o.workspace_offset);
   if (!offset) return Fail(offset.error(), 2);
   o.workspace_offset = *offset;
+  auto iterations = args.Integer("max-iterations", 0);
+  if (!iterations || *iterations < 0 || *iterations > 100000) {
+    return Fail("--max-iterations must be an integer in 1..100000", 2);
+  }
+  o.max_solver_iterations = static_cast<int>(*iterations);
 
   const std::string scene_path = args.String("scene", "");
   auto scene = fabric::scene::LoadScene(scene_path);

@@ -23,8 +23,9 @@ const std::vector<OptionSpec> kOptions = {
     {"duration", "S", "how long to run, s (required, > 0)"},
     {"record", "FILE", "write what was sent and received (JSON) here"},
     {"record-every", "N", "keep every N-th period in the record's samples (default 10)"},
-    {"origin", "X,Y,Z", "touched point on the cloth's rest plane, device frame, m (default 0.06,0.06,0)"},
-    {"depth-mm", "MM", "how far the fingertip surface goes below the rest plane (default 6)"},
+    {"origin", "X,Y,Z", "touched point of the cloth's surface, device frame, m (default 0.06,0.06,-0.008,\n"
+                         "                            where examples/figure8-press.json settles)"},
+    {"depth-mm", "MM", "how far the fingertip surface goes below the origin (default 6)"},
     {"travel-mm", "MM", "stroke amplitude and circle radius (default 30)"},
     {"finger-radius-mm", "MM", "fingertip radius the scripts plan with (default 8)"},
     {"hand-mass", "KG", "mass of the hand model per fingertip (default 0.05)"},

@@ -35,3 +35,6 @@ if(FABRIC_BUILD_TOOLS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE_DIR:fabric-client> ${PROJECT_SOURCE_DIR})
   set_tests_properties(client_cli_test PROPERTIES TIMEOUT 120)
 endif()
+
+fabric_add_test(client_contact_loop_test SOURCES contact_loop_test.cc LIBS fabric::client)
+target_compile_definitions(client_contact_loop_test PRIVATE ${client_test_defs})

@@ -21,7 +21,7 @@ expect_usage_error() {  # expect_usage_error "message fragment" command...
 # help
 "$bin/fabric-client" haptic --help > "$tmp/help" || fail "fabric-client haptic --help"
 for o in scene device duration record record-every stiffness damping proxy-mass device-damping \
-         max-force max-rate watchdog-ms ramp-ms tactile-pitch-mm finger-radius-mm workspace-offset; do
+         max-force max-rate watchdog-ms ramp-ms tactile-pitch-mm finger-radius-mm workspace-offset max-iterations; do
   grep -q -- "--$o" "$tmp/help" || fail "fabric-client help lacks --$o"
 done
 "$bin/fabric-device-emulator" --help > "$tmp/help" || fail "fabric-device-emulator --help"
@@ -31,7 +31,7 @@ for o in port bind script duration record origin depth-mm travel-mm loss delay-m
 done
 
 # bad input
-scene="$src/examples/figure8.json"
+scene="$src/examples/figure8-press.json"
 expect_usage_error "unknown command" "$bin/fabric-client" fly
 expect_usage_error "--device is required" "$bin/fabric-client" haptic --scene "$scene" --duration 1
 expect_usage_error "udp://HOST:PORT" "$bin/fabric-client" haptic --scene "$scene" --device tcp://x:1 --duration 1
@@ -53,7 +53,7 @@ port=$((20000 + RANDOM % 20000))
 emulator=$!
 sleep 0.2
 "$bin/fabric-client" haptic --scene "$scene" --device "udp://127.0.0.1:$port" --duration 2 \
-  --record "$tmp/session.json" --quiet || fail "fabric-client session"
+  --record "$tmp/session.json" --max-iterations 20 --quiet || fail "fabric-client session"
 wait "$emulator" || fail "emulator session"
 python3 - "$tmp/session.json" "$tmp/device.json" <<'PY' || fail "records"
 import json, math, sys

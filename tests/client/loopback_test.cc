@@ -3,6 +3,7 @@
 // duplication, reordering and corrupt (poisoned) packets injected and a silent spell.
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -29,6 +30,7 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
   ASSERT_TRUE(host_socket.ok()) << host_socket.error();
 
   HapticOptions options;
+  options.max_solver_iterations = 20;  // the real-time budget of the benchmark
   SpscQueue<TickRecord> queue(1 << 14);
   auto loop = HapticLoop::Create(std::move(scene.value()), options, host_socket->get(), &queue);
   ASSERT_TRUE(loop.ok()) << loop.error();
@@ -65,6 +67,33 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
       EXPECT_LT(r.device[k].z(), 0.5) << r.tick;
     }
   }
+  // the fingertip touched the cloth: the solver's reaction pushed it back, the device felt the
+  // coupling push up, and the tactile frame rendered the pressing force (until saturation)
+  int contact_ticks = 0;
+  double max_cloth = 0.0, max_device_up = 0.0, max_tactile = 0.0, mean_device = 0.0, mean_cloth = 0.0;
+  for (const TickRecord& r : records) {
+    if (r.contacts[0] == 0) continue;
+    ++contact_ticks;
+    max_cloth = std::max(max_cloth, r.cloth[0].z());
+    max_device_up = std::max(max_device_up, r.force[0].z());
+    mean_device += r.force[0].z();
+    mean_cloth += r.cloth[0].z();
+    max_tactile = std::max(max_tactile, r.tactile_sum[0]);
+    const double pressing = std::max(0.0, r.cloth[0].z());  // index pad faces down
+    if (!(r.flags & kHostTactileSaturated)) {
+      EXPECT_NEAR(r.tactile_sum[0], pressing, 1e-9) << r.tick;
+    } else {
+      EXPECT_LT(r.tactile_sum[0], pressing) << r.tick;
+    }
+  }
+  EXPECT_GT(contact_ticks, 100);
+  std::cout << "contact ticks " << contact_ticks << ", mean cloth " << mean_cloth / contact_ticks << " N, mean device "
+            << mean_device / contact_ticks << " N, max cloth " << max_cloth << ", max device " << max_device_up << "\n";
+  EXPECT_GT(max_cloth, 0.01);
+  EXPECT_GT(max_device_up, 0.01);
+  EXPECT_GT(mean_device, 0.0);  // on average the device is pushed back out of the cloth
+  EXPECT_GT(max_tactile, 0.01);
+
   // the silence tripped the watchdog, and past timeout + ramp the force was exactly zero
   EXPECT_GE(l.stats().watchdog_trips, 1);
   const auto zero_after = static_cast<std::int64_t>((options.guard.watchdog_timeout + options.guard.ramp_time) * 1e9);

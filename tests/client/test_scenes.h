@@ -24,6 +24,6 @@ inline sim::SceneSpec SmallScene(int n = 8, double size = 0.1) {
   return spec.value();
 }
 
-inline std::string Figure8ScenePath() { return std::string(FABRIC_SOURCE_DIR) + "/examples/figure8.json"; }
+inline std::string Figure8ScenePath() { return std::string(FABRIC_SOURCE_DIR) + "/examples/figure8-press.json"; }
 
 }  // namespace fabric::client::testing

@@ -1,7 +1,7 @@
 // What the emulated hand does: scripted fingertip targets (the explorations of the paper) and
 // the hand's own mass-spring-damper, so the force the host sends moves the fingertip back and
 // the closed loop is exercised. Positions are in the device frame, which the scripts place so
-// that `origin` is the touched point of the cloth's rest plane.
+// that `origin` is the touched point of the cloth's surface (heights are relative to it).
 #pragma once
 
 #include <array>
@@ -27,9 +27,11 @@ Result<Script> ScriptFromString(const std::string& name);
 std::vector<std::string> ScriptNames();
 
 struct ScriptOptions {
-  Eigen::Vector3d origin = Eigen::Vector3d(0.06, 0.06, 0.0);  // touched point, m
+  // touched point of the cloth's surface, m: by default where the cloth of
+  // examples/figure8-press.json (pinned at x- and y-) settles under gravity at (6, 6) cm
+  Eigen::Vector3d origin = Eigen::Vector3d(0.06, 0.06, -0.008);
   double finger_radius = 0.008;  // m: the scripts keep the sphere clear of the cloth at the top
-  double depth = 0.006;          // m: how far the sphere's surface goes below the rest plane
+  double depth = 0.006;          // m: how far the sphere's surface goes below the origin
   double travel = 0.03;          // m: stroke amplitude, circle radius
 };
 

@@ -43,6 +43,9 @@ struct HapticOptions {
   double finger_radius = 0.008;  // m, for a finger slot the scene does not define
   Eigen::Vector3d workspace_offset = Eigen::Vector3d::Zero();  // scene = device + offset, m
   int max_datagrams_per_tick = 64;  // bounds the receive work of one period
+  // Real-time budget: caps the scene's PCG iterations when positive (0 keeps the scene's).
+  // A capped step that has not converged is still taken (kNotConverged, counted).
+  int max_solver_iterations = 0;
 
   bool IsValid(std::string* error) const;
 };
@@ -89,7 +92,8 @@ struct LoopStats {
 class HapticLoop {
  public:
   // Compiles the scene (adding the index and thumb fingertips it lacks, driven live by the
-  // proxies), checks the options (coupling passivity included). `link` and `records` (may be
+  // proxies, with the other finger's friction and restitution when the scene has one), checks
+  // the options (coupling passivity included). Scene finger paths only give the park position. `link` and `records` (may be
   // null) must outlive the loop.
   static Result<std::unique_ptr<HapticLoop>> Create(sim::SceneSpec spec, HapticOptions options,
                                                     DatagramLink* link,
@@ -141,6 +145,7 @@ class HapticLoop {
   std::array<Eigen::Vector3d, kNumFingers> park_{};        // proxy rest until a device sample
   std::array<Eigen::Vector3d, kNumFingers> cloth_force_{};  // from the last good step
   std::array<Eigen::Vector3d, kNumFingers> sent_{};         // last force sent
+  std::array<double, kNumFingers> grip_{};                  // pinch squeeze from the coupling, N
   std::array<TactileFrame, kNumFingers> tactile_{};
   ForceGuard guard_;
   HostCommand command_{};
