@@ -51,8 +51,18 @@ Eigen::Vector3d VirtualCoupling::Advance(const Eigen::Vector3d& device_position,
       m * velocity_ + h * (k * (device_position - position_) + b * device_velocity + cloth_force);
   velocity_ = impulse / (m + h * b + h * h * k);
   position_ += h * velocity_;
+  return DeviceForce(device_position, device_velocity);
+}
+
+Eigen::Vector3d VirtualCoupling::DeviceForce(const Eigen::Vector3d& device_position,
+                                             const Eigen::Vector3d& device_velocity) const noexcept {
   // the device feels the coupling pulling it towards the proxy
-  return k * (position_ - device_position) + b * (velocity_ - device_velocity);
+  return options_.stiffness * (position_ - device_position) + options_.damping * (velocity_ - device_velocity);
+}
+
+void VirtualCoupling::Displace(const Eigen::Vector3d& shift, const Eigen::Vector3d& velocity_change) noexcept {
+  position_ += shift;
+  velocity_ += velocity_change;
 }
 
 }  // namespace fabric::client

@@ -104,6 +104,9 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
       }
     }
     loop->park_[k] = park[k];
+    for (const sim::FingerSpec& f : spec.fingers) {
+      if (f.name == kFingerNames[k]) loop->radius_[k] = f.radius;
+    }
     loop->coupling_[k].Reset(park[k], Eigen::Vector3d::Zero());
   }
   return loop;
@@ -191,6 +194,23 @@ void HapticLoop::Recover() noexcept {
   for (int k = 0; k < kNumFingers; ++k) cloth_force_[k].setZero();
 }
 
+void HapticLoop::SeparateProxies() noexcept {
+  // the cloth has no thickness, so nothing in the solver keeps two fingertips apart: closing a
+  // pinch would let the spheres pass through each other and the squeeze would never build up.
+  // Solid fingertips meet at the sum of their radii; the proxies stop there and the coupling
+  // springs stretch as the hand keeps closing, which is the grip the solver is given
+  const Eigen::Vector3d d = coupling_[1].proxy_position() - coupling_[0].proxy_position();
+  const double distance = d.norm();
+  const double contact = radius_[0] + radius_[1];
+  if (!(distance < contact) || distance <= 0.0) return;
+  const Eigen::Vector3d n = d / distance;
+  const double closing = (coupling_[1].proxy_velocity() - coupling_[0].proxy_velocity()).dot(n);
+  const Eigen::Vector3d dv = closing < 0.0 ? Eigen::Vector3d(0.5 * closing * n) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d shift = 0.5 * (contact - distance) * n;
+  coupling_[0].Displace(-shift, dv);
+  coupling_[1].Displace(shift, -dv);
+}
+
 void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   const std::int64_t tick_start = MonotonicNs();
   TickRecord record;
@@ -244,6 +264,13 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   // pinch squeeze for the solver: the part of each coupling force (on the proxy, -desired)
   // that presses it towards the other finger; zero unless both fingers are tracked
   const bool both = have_device_ && (device_.status & kTrackedBit[0]) && (device_.status & kTrackedBit[1]);
+  if (both) {
+    SeparateProxies();
+    for (int k = 0; k < kNumFingers; ++k) {
+      const Eigen::Vector3d velocity = fresh ? ToEigen(device_.velocity[k]) : Eigen::Vector3d::Zero();
+      desired[k] = coupling_[k].DeviceForce(record.device[k], velocity);
+    }
+  }
   for (int k = 0; k < kNumFingers; ++k) {
     grip_[k] = 0.0;
     if (!both) continue;

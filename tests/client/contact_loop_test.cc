@@ -90,5 +90,48 @@ TEST(ContactLoop, PressingDeeperPushesBackHarderAndTheDeviceFeelsTheClothForce) 
   EXPECT_EQ(loop.stats().rejected_steps, 0);
 }
 
+TEST(ContactLoop, APinchSqueezesWithTheCouplingForceAsGrip) {
+  testing::FakeLink link;
+  HapticOptions options;
+  auto created = HapticLoop::Create(testing::SmallScene(12, 0.1), options, &link, nullptr);
+  ASSERT_TRUE(created.ok()) << created.error();
+  HapticLoop& loop = **created;
+  ASSERT_GE(loop.sim_finger(1), 0) << "the solver has no thumb";
+  const sim::State& state = loop.mutable_state_for_test();
+  std::int64_t now = 1000 * kMs;
+  const double r = options.finger_radius;
+  // on a vertex (contact is per vertex: between vertices of a coarse grid a sphere can pass)
+  const Eigen::Vector3d at = loop.model().rest_positions[4 * 12 + 4];
+  // index from above, thumb from below, both closing to 2 mm past the cloth's plane
+  int pinched = 0;
+  double grip_force = 0.0;
+  for (int i = 0; i < 600; ++i) {
+    const double close = std::min(1.0, i / 300.0);
+    const double offset = (r + 0.01) + ((r - 0.002) - (r + 0.01)) * close;
+    DeviceState s = testing::DeviceAt(static_cast<std::uint32_t>(i), at + Eigen::Vector3d(0, 0, offset));
+    s.status |= kThumbTracked;
+    const Eigen::Vector3d thumb = at - Eigen::Vector3d(0, 0, offset);
+    s.position[1] = {thumb.x(), thumb.y(), thumb.z()};
+    link.PushDevice(s);
+    loop.Tick(now);
+    now += kMs;
+    pinched = std::max(pinched, state.fingers[loop.sim_finger(0)].num_pinched);
+    grip_force = std::max(grip_force, state.fingers[loop.sim_finger(0)].grip);
+    // the fingertips never pass through each other (and the cloth between them)
+    const double gap = state.fingers[loop.sim_finger(0)].center.z() - state.fingers[loop.sim_finger(1)].center.z();
+    EXPECT_GE(gap, 2 * r - 1e-9) << i;
+  }
+  EXPECT_GT(pinched, 0) << "no vertex was pinched between the fingers";
+  // the hand closes 4 mm past the point where the spheres meet: 2 mm of spring on each side
+  EXPECT_NEAR(grip_force, options.coupling.stiffness * 0.002, 0.1 * options.coupling.stiffness * 0.002)
+      << "the coupling gave the solver no squeeze";
+  // each finger is pushed back out: the index up, the thumb down
+  HostCommand c;
+  ASSERT_TRUE(link.LastCommand(c));
+  EXPECT_GT(c.force[0].z, 0.0);
+  EXPECT_LT(c.force[1].z, 0.0);
+  EXPECT_EQ(loop.stats().rejected_steps, 0);
+}
+
 }  // namespace
 }  // namespace fabric::client

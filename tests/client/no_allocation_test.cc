@@ -63,7 +63,8 @@ TEST(NoAllocation, HapticLoopTickAllocatesNothing) {
   std::uint32_t seq = 0;
   auto period = [&](int i) {
     // a pressing motion, with a duplicate and a corrupt datagram now and then
-    const Eigen::Vector3d p(0.05, 0.05, 0.02 - 0.03 * (0.5 - 0.5 * std::cos(i * 0.005)));
+    // on a vertex (4/7 of 10 cm): contact is per vertex, a sphere can pass between them
+    const Eigen::Vector3d p(0.4 / 7, 0.4 / 7, 0.02 - 0.03 * (0.5 - 0.5 * std::cos(i * 0.005)));
     const DeviceState s = testing::DeviceAt(seq++, p);
     link.PushDevice(s);
     if (i % 17 == 0) link.PushDevice(s);
@@ -90,6 +91,11 @@ TEST(NoAllocation, HapticLoopTickAllocatesNothing) {
   EXPECT_GT(loop.stats().watchdog_trips, 0);
   EXPECT_GT(loop.link_counters().duplicate, 0u);
   EXPECT_EQ(loop.stats().ticks, 3200);
+  // the counted periods included contact (the press reaches 1 cm below the cloth)
+  int max_contacts = 0;
+  TickRecord r;
+  while (records.Pop(r)) max_contacts = std::max(max_contacts, r.contacts[0]);
+  EXPECT_GT(max_contacts, 0);
 }
 
 }  // namespace

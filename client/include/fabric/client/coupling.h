@@ -50,6 +50,13 @@ class VirtualCoupling {
                           const Eigen::Vector3d& device_velocity,
                           const Eigen::Vector3d& cloth_force, double h) noexcept;
 
+  // The coupling force on the device for the current proxy state.
+  Eigen::Vector3d DeviceForce(const Eigen::Vector3d& device_position,
+                              const Eigen::Vector3d& device_velocity) const noexcept;
+  // Moves the proxy by `shift` and removes `velocity_change` (a constraint outside the
+  // coupling: two fingertips cannot pass through each other).
+  void Displace(const Eigen::Vector3d& shift, const Eigen::Vector3d& velocity_change) noexcept;
+
   const Eigen::Vector3d& proxy_position() const { return position_; }
   const Eigen::Vector3d& proxy_velocity() const { return velocity_; }
 

@@ -125,6 +125,7 @@ class HapticLoop {
   void ReceiveNewest(std::int64_t now_ns) noexcept;
   bool StepCloth(TickRecord& record) noexcept;  // false when the solve failed
   void Recover() noexcept;
+  void SeparateProxies() noexcept;
 
   sim::Model model_;
   sim::State state_;
@@ -146,6 +147,7 @@ class HapticLoop {
   std::array<Eigen::Vector3d, kNumFingers> cloth_force_{};  // from the last good step
   std::array<Eigen::Vector3d, kNumFingers> sent_{};         // last force sent
   std::array<double, kNumFingers> grip_{};                  // pinch squeeze from the coupling, N
+  std::array<double, kNumFingers> radius_{};                // sphere radius per slot, m
   std::array<TactileFrame, kNumFingers> tactile_{};
   ForceGuard guard_;
   HostCommand command_{};
