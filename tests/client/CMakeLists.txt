@@ -15,7 +15,7 @@ fabric_add_test(client_units_test
   SOURCES coupling_test.cc tactile_test.cc force_guard_test.cc support_test.cc
   LIBS fabric::client)
 
-fabric_add_test(client_haptic_loop_test SOURCES haptic_loop_test.cc LIBS fabric::client)
+fabric_add_test(client_haptic_loop_test SOURCES haptic_loop_test.cc impairment_test.cc LIBS fabric::client)
 target_compile_definitions(client_haptic_loop_test PRIVATE ${client_test_defs})
 
 fabric_add_test(client_no_allocation_test SOURCES no_allocation_test.cc LIBS fabric::client)

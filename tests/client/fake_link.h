@@ -6,6 +6,8 @@
 #include <array>
 #include <cstring>
 
+#include <Eigen/Core>
+
 #include "fabric/client/datagram_link.h"
 #include "fabric/client/protocol.h"
 
@@ -14,6 +16,9 @@ namespace fabric::client::testing {
 class FakeLink final : public DatagramLink {
  public:
   static constexpr std::size_t kSlots = 256;
+
+  // A loopback link is a wire: what is sent is what the next Receive calls return.
+  explicit FakeLink(bool loopback = false) : loopback_(loopback) {}
 
   // Queues a datagram for the loop's next Receive calls (dropped when the inbox is full).
   void Push(std::span<const std::uint8_t> bytes) {
@@ -40,6 +45,7 @@ class FakeLink final : public DatagramLink {
 
   bool Send(std::span<const std::uint8_t> datagram) noexcept override {
     ++sent_;
+    if (loopback_) Push(datagram);
     last_size_ = std::min(datagram.size(), last_.size());
     std::memcpy(last_.data(), datagram.data(), last_size_);
     return true;
@@ -61,6 +67,7 @@ class FakeLink final : public DatagramLink {
   std::array<std::uint8_t, kMaxDatagramSize> last_{};
   std::size_t last_size_ = 0;
   long sent_ = 0;
+  bool loopback_ = false;
 };
 
 // A device sample with both fingers tracked at `index` and `thumb` (m, device frame).
