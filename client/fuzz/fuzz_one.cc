@@ -12,7 +12,9 @@ namespace fabric::client {
 
 namespace {
 
-bool Finite(const Vec3f64& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool Finite(const Vec3f64& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 template <typename Packet>
 bool Check(std::span<const std::uint8_t> bytes, std::size_t packet_size) {

@@ -54,13 +54,15 @@ Eigen::Vector3d VirtualCoupling::Advance(const Eigen::Vector3d& device_position,
   return DeviceForce(device_position, device_velocity);
 }
 
-Eigen::Vector3d VirtualCoupling::DeviceForce(const Eigen::Vector3d& device_position,
-                                             const Eigen::Vector3d& device_velocity) const noexcept {
+Eigen::Vector3d VirtualCoupling::DeviceForce(
+    const Eigen::Vector3d& device_position, const Eigen::Vector3d& device_velocity) const noexcept {
   // the device feels the coupling pulling it towards the proxy
-  return options_.stiffness * (position_ - device_position) + options_.damping * (velocity_ - device_velocity);
+  return options_.stiffness * (position_ - device_position) +
+         options_.damping * (velocity_ - device_velocity);
 }
 
-void VirtualCoupling::Displace(const Eigen::Vector3d& shift, const Eigen::Vector3d& velocity_change) noexcept {
+void VirtualCoupling::Displace(const Eigen::Vector3d& shift,
+                               const Eigen::Vector3d& velocity_change) noexcept {
   position_ += shift;
   velocity_ += velocity_change;
 }

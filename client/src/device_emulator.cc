@@ -15,7 +15,8 @@ bool EmulatorOptions::IsValid(std::string* error) const {
   if (!script_options.origin.allFinite() || !(script_options.finger_radius > 0) ||
       !(script_options.depth >= 0 && script_options.depth < 0.05) ||
       !(script_options.travel >= 0 && script_options.travel < 0.2)) {
-    if (error) *error = "script origin must be finite, radius > 0, depth in [0, 5) cm, travel in [0, 20) cm";
+    if (error)
+      *error = "script origin must be finite, radius > 0, depth in [0, 5) cm, travel in [0, 20) cm";
     return false;
   }
   if (!(silent_for_s > 0)) {
@@ -93,7 +94,8 @@ void DeviceEmulator::Tick(std::int64_t now_ns) {
     sample.t = t;
     for (int k = 0; k < kNumFingers; ++k) {
       sample.position[k] = hands_[k].position();
-      sample.force[k] = Eigen::Vector3d(command_.force[k].x, command_.force[k].y, command_.force[k].z);
+      sample.force[k] =
+          Eigen::Vector3d(command_.force[k].x, command_.force[k].y, command_.force[k].z);
     }
     sample.host_flags = command_.flags;
     sample.sending = !silent;
@@ -127,15 +129,19 @@ nlohmann::json DeviceEmulator::RecordJson() const {
   j["version"] = 1;
   j["script"] = ToString(options_.script);
   j["ticks"] = ticks_;
-  j["sent"] = {{"offered", i.offered}, {"sent", i.sent}, {"lost", i.lost}, {"duplicated", i.duplicated},
-               {"reordered", i.reordered}, {"corrupted", i.corrupted}, {"poisoned", i.poisoned},
-               {"overflow", i.overflow}};
-  j["received"] = {{"received", c.received}, {"accepted", c.accepted}, {"dropped", c.dropped()},
-                   {"duplicate", c.duplicate}, {"stale", c.stale}};
+  j["sent"] = {{"offered", i.offered},       {"sent", i.sent},           {"lost", i.lost},
+               {"duplicated", i.duplicated}, {"reordered", i.reordered}, {"corrupted", i.corrupted},
+               {"poisoned", i.poisoned},     {"overflow", i.overflow}};
+  j["received"] = {{"received", c.received},
+                   {"accepted", c.accepted},
+                   {"dropped", c.dropped()},
+                   {"duplicate", c.duplicate},
+                   {"stale", c.stale}};
   j["forces_finite"] = all_finite_;
   j["max_force_n"] = max_force_;
   j["watchdog_commands"] = watchdog_commands_;
-  j["device_to_force_latency_us"] = {{"count", latency_.count()},   {"mean", latency_.mean_ns() * 1e-3},
+  j["device_to_force_latency_us"] = {{"count", latency_.count()},
+                                     {"mean", latency_.mean_ns() * 1e-3},
                                      {"median", us(latency_.Percentile(0.5))},
                                      {"p99", us(latency_.Percentile(0.99))},
                                      {"p999", us(latency_.Percentile(0.999))},
@@ -153,8 +159,12 @@ nlohmann::json DeviceEmulator::RecordJson() const {
       force[k].push_back({s.force[k].x(), s.force[k].y(), s.force[k].z()});
     }
   }
-  j["samples"] = {{"every", options_.record_every}, {"t", t}, {"host_flags", flags}, {"sending", sending},
-                  {"position", {pos[0], pos[1]}}, {"force", {force[0], force[1]}}};
+  j["samples"] = {{"every", options_.record_every},
+                  {"t", t},
+                  {"host_flags", flags},
+                  {"sending", sending},
+                  {"position", {pos[0], pos[1]}},
+                  {"force", {force[0], force[1]}}};
   return j;
 }
 

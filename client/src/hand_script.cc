@@ -7,11 +7,16 @@ namespace fabric::client {
 
 namespace {
 
-constexpr std::array<const char*, 5> kScriptNames = {"press", "stroke-warp", "stroke-weft", "pinch", "circle"};
+constexpr std::array<const char*, 5> kScriptNames = {"press", "stroke-warp", "stroke-weft", "pinch",
+                                                     "circle"};
 
 // smooth 0 -> 1 over [0, 1] (cosine), and its derivative
-double Ease(double s) { return s <= 0 ? 0.0 : s >= 1 ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * s); }
-double EaseRate(double s) { return s <= 0 || s >= 1 ? 0.0 : 0.5 * std::numbers::pi * std::sin(std::numbers::pi * s); }
+double Ease(double s) {
+  return s <= 0 ? 0.0 : s >= 1 ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * s);
+}
+double EaseRate(double s) {
+  return s <= 0 || s >= 1 ? 0.0 : 0.5 * std::numbers::pi * std::sin(std::numbers::pi * s);
+}
 
 }  // namespace
 
@@ -21,12 +26,14 @@ Result<Script> ScriptFromString(const std::string& name) {
   for (std::size_t i = 0; i < kScriptNames.size(); ++i) {
     if (name == kScriptNames[i]) return static_cast<Script>(i);
   }
-  return Error{"unknown script '" + name + "' (expected press, stroke-warp, stroke-weft, pinch or circle)"};
+  return Error{"unknown script '" + name +
+               "' (expected press, stroke-warp, stroke-weft, pinch or circle)"};
 }
 
 std::vector<std::string> ScriptNames() { return {kScriptNames.begin(), kScriptNames.end()}; }
 
-std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOptions& o, double t) {
+std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOptions& o,
+                                                   double t) {
   std::array<FingerTarget, kNumFingers> f;
   const double r = o.finger_radius;
   const double top = r + 0.015;       // centre height with the sphere 15 mm clear of the origin
@@ -65,8 +72,10 @@ std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOp
         const double a = Ease(t - 1.0), rad = o.travel * a;
         index.position.x() += rad * std::sin(w * (t - 1.0));
         index.position.y() += rad * (1.0 - std::cos(w * (t - 1.0)));
-        index.velocity.x() = rad * w * std::cos(w * (t - 1.0)) + o.travel * EaseRate(t - 1.0) * std::sin(w * (t - 1.0));
-        index.velocity.y() = rad * w * std::sin(w * (t - 1.0)) + o.travel * EaseRate(t - 1.0) * (1.0 - std::cos(w * (t - 1.0)));
+        index.velocity.x() = rad * w * std::cos(w * (t - 1.0)) +
+                             o.travel * EaseRate(t - 1.0) * std::sin(w * (t - 1.0));
+        index.velocity.y() = rad * w * std::sin(w * (t - 1.0)) +
+                             o.travel * EaseRate(t - 1.0) * (1.0 - std::cos(w * (t - 1.0)));
       }
       break;
     }
@@ -77,8 +86,14 @@ std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOp
       const double open = top;
       const double close = c < 1.0 ? Ease(c) : c < 3.0 ? 1.0 : 1.0 - Ease(c - 3.0);
       const double close_rate = c < 1.0 ? EaseRate(c) : c < 3.0 ? 0.0 : -EaseRate(c - 3.0);
-      const double lift = c < 1.0 ? 0.0 : c < 2.0 ? Ease(c - 1.0) : c < 3.0 ? 1.0 - Ease(c - 2.0) : 0.0;
-      const double lift_rate = c < 1.0 ? 0.0 : c < 2.0 ? EaseRate(c - 1.0) : c < 3.0 ? -EaseRate(c - 2.0) : 0.0;
+      const double lift = c < 1.0   ? 0.0
+                          : c < 2.0 ? Ease(c - 1.0)
+                          : c < 3.0 ? 1.0 - Ease(c - 2.0)
+                                    : 0.0;
+      const double lift_rate = c < 1.0   ? 0.0
+                               : c < 2.0 ? EaseRate(c - 1.0)
+                               : c < 3.0 ? -EaseRate(c - 2.0)
+                                         : 0.0;
       const double offset = open + (gap - open) * close;
       const double offset_rate = (gap - open) * close_rate;
       const double z = 0.02 * lift, z_rate = 0.02 * lift_rate;
@@ -109,7 +124,8 @@ void HandModel::Reset(const Eigen::Vector3d& position) noexcept {
 void HandModel::Advance(const FingerTarget& target, const Eigen::Vector3d& device_force,
                         double h) noexcept {
   const Eigen::Vector3d a = (options_.stiffness * (target.position - x_) +
-                             options_.damping * (target.velocity - v_) + device_force) / options_.mass;
+                             options_.damping * (target.velocity - v_) + device_force) /
+                            options_.mass;
   v_ += h * a;
   x_ += h * v_;
 }

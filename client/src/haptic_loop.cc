@@ -62,7 +62,8 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
                  std::to_string(period) + " s"};
   }
   // park position of a finger the scene does not define: above the cloth, apart
-  Eigen::Vector3d lo = spec.mesh.positions.empty() ? Eigen::Vector3d::Zero() : spec.mesh.positions[0];
+  Eigen::Vector3d lo =
+      spec.mesh.positions.empty() ? Eigen::Vector3d::Zero() : spec.mesh.positions[0];
   Eigen::Vector3d hi = lo;
   for (const auto& p : spec.mesh.positions) {
     lo = lo.cwiseMin(p);
@@ -70,7 +71,8 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
   }
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   if (options.max_solver_iterations > 0) {
-    spec.solver.max_iterations = std::min(spec.solver.max_iterations, options.max_solver_iterations);
+    spec.solver.max_iterations =
+        std::min(spec.solver.max_iterations, options.max_solver_iterations);
   }
   // a finger the scene lacks takes the other finger's contact properties (one hand, one skin)
   const sim::FingerSpec* scene_finger = spec.fingers.empty() ? nullptr : &spec.fingers.front();
@@ -95,7 +97,8 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
   }
   auto model = sim::Compile(spec);
   if (!model) return Error{"scene: " + model.error()};
-  std::unique_ptr<HapticLoop> loop(new HapticLoop(std::move(model.value()), options, link, records));
+  std::unique_ptr<HapticLoop> loop(
+      new HapticLoop(std::move(model.value()), options, link, records));
   // map device slots to the State's fingers (the spec's order; absent while sim has no contact)
   for (int k = 0; k < kNumFingers; ++k) {
     for (std::size_t j = 0; j < spec.fingers.size(); ++j) {
@@ -138,7 +141,8 @@ void HapticLoop::ReceiveNewest(std::int64_t now_ns) noexcept {
     // longer than any packet and so counted as the wrong size
     const std::size_t length = std::min<std::size_t>(static_cast<std::size_t>(size), rx_.size());
     DeviceState packet;
-    if (filter_.Offer(std::span<const std::uint8_t>(rx_.data(), length), packet) == Verdict::kAccepted) {
+    if (filter_.Offer(std::span<const std::uint8_t>(rx_.data(), length), packet) ==
+        Verdict::kAccepted) {
       device_ = packet;  // each accepted packet is newer than the one before
       accepted = true;
     }
@@ -205,7 +209,8 @@ void HapticLoop::SeparateProxies() noexcept {
   if (!(distance < contact) || distance <= 0.0) return;
   const Eigen::Vector3d n = d / distance;
   const double closing = (coupling_[1].proxy_velocity() - coupling_[0].proxy_velocity()).dot(n);
-  const Eigen::Vector3d dv = closing < 0.0 ? Eigen::Vector3d(0.5 * closing * n) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d dv =
+      closing < 0.0 ? Eigen::Vector3d(0.5 * closing * n) : Eigen::Vector3d::Zero();
   const Eigen::Vector3d shift = 0.5 * (contact - distance) * n;
   coupling_[0].Displace(-shift, dv);
   coupling_[1].Displace(shift, -dv);
@@ -218,7 +223,8 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   std::uint32_t flags = 0;
 
   // real time since the last period (the nominal period on the first)
-  const std::int64_t elapsed = tick_ == 0 ? options_.period_ns : std::max<std::int64_t>(now_ns - last_tick_ns_, 0);
+  const std::int64_t elapsed =
+      tick_ == 0 ? options_.period_ns : std::max<std::int64_t>(now_ns - last_tick_ns_, 0);
   last_tick_ns_ = now_ns;
 
   // newest device packet, watchdog
@@ -250,8 +256,9 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   // missed deadline the device has moved on in real time, and a proxy stepped by the nominal
   // period would lag and render the lag as a force. (A late update is a delay, which the
   // passivity condition does not cover: that is why deadline misses are counted and reported.)
-  const double coupling_h =
-      static_cast<double>(std::clamp<std::int64_t>(elapsed, 1, kMaxCouplingPeriods * options_.period_ns)) * 1e-9;
+  const double coupling_h = static_cast<double>(std::clamp<std::int64_t>(
+                                elapsed, 1, kMaxCouplingPeriods * options_.period_ns)) *
+                            1e-9;
   std::array<Eigen::Vector3d, kNumFingers> desired;
   for (int k = 0; k < kNumFingers; ++k) {
     desired[k].setZero();
@@ -263,20 +270,24 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   }
   // pinch squeeze for the solver: the part of each coupling force (on the proxy, -desired)
   // that presses it towards the other finger; zero unless both fingers are tracked
-  const bool both = have_device_ && (device_.status & kTrackedBit[0]) && (device_.status & kTrackedBit[1]);
+  const bool both =
+      have_device_ && (device_.status & kTrackedBit[0]) && (device_.status & kTrackedBit[1]);
   if (both) {
     SeparateProxies();
     for (int k = 0; k < kNumFingers; ++k) {
-      const Eigen::Vector3d velocity = fresh ? ToEigen(device_.velocity[k]) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d velocity =
+          fresh ? ToEigen(device_.velocity[k]) : Eigen::Vector3d::Zero();
       desired[k] = coupling_[k].DeviceForce(record.device[k], velocity);
     }
   }
   for (int k = 0; k < kNumFingers; ++k) {
     grip_[k] = 0.0;
     if (!both) continue;
-    const Eigen::Vector3d towards = coupling_[1 - k].proxy_position() - coupling_[k].proxy_position();
+    const Eigen::Vector3d towards =
+        coupling_[1 - k].proxy_position() - coupling_[k].proxy_position();
     const double gap = towards.norm();
-    if (gap > 0.0) grip_[k] = std::clamp(-desired[k].dot(towards) / gap, 0.0, options_.guard.max_force);
+    if (gap > 0.0)
+      grip_[k] = std::clamp(-desired[k].dot(towards) / gap, 0.0, options_.guard.max_force);
   }
 
   // cloth step with the proxies as the fingertips

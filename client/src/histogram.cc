@@ -6,7 +6,8 @@
 namespace fabric::client {
 
 DurationHistogram::DurationHistogram(std::int64_t bin_ns, int num_bins)
-    : bin_ns_(bin_ns > 0 ? bin_ns : 1), bins_(static_cast<std::size_t>(std::max(num_bins, 1)) + 1, 0) {}
+    : bin_ns_(bin_ns > 0 ? bin_ns : 1),
+      bins_(static_cast<std::size_t>(std::max(num_bins, 1)) + 1, 0) {}
 
 void DurationHistogram::Add(std::int64_t ns) noexcept {
   if (ns < 0) ns = 0;

@@ -54,8 +54,8 @@ void ImpairedSender::SendCorrupt(const DeviceState& packet, std::int64_t due_ns)
   for (auto& p : bad.position) p.z += 1.0;  // if any of these were acted on, it would show
   if (kind == 3) bad.position[0].x = std::numeric_limits<double>::quiet_NaN();
   Encode(bad, bytes);
-  if (kind == 0) bytes[0] ^= 0xFF;  // magic
-  if (kind == 1) bytes[4] ^= 0x02;  // version
+  if (kind == 0) bytes[0] ^= 0xFF;                                               // magic
+  if (kind == 1) bytes[4] ^= 0x02;                                               // version
   const std::size_t size = kind == 2 ? kDeviceStateSize - 7 : kDeviceStateSize;  // truncated
   Enqueue(std::span<const std::uint8_t>(bytes.data(), size), due_ns);
 }

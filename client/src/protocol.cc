@@ -8,22 +8,29 @@ namespace fabric::client {
 
 const char* ToString(DecodeError error) {
   switch (error) {
-    case DecodeError::kNone: return "ok";
-    case DecodeError::kWrongSize: return "wrong_size";
-    case DecodeError::kWrongMagic: return "wrong_magic";
-    case DecodeError::kWrongVersion: return "wrong_version";
-    case DecodeError::kWrongType: return "wrong_type";
-    case DecodeError::kNonFinite: return "non_finite";
-    case DecodeError::kOutOfRange: return "out_of_range";
+    case DecodeError::kNone:
+      return "ok";
+    case DecodeError::kWrongSize:
+      return "wrong_size";
+    case DecodeError::kWrongMagic:
+      return "wrong_magic";
+    case DecodeError::kWrongVersion:
+      return "wrong_version";
+    case DecodeError::kWrongType:
+      return "wrong_type";
+    case DecodeError::kNonFinite:
+      return "non_finite";
+    case DecodeError::kOutOfRange:
+      return "out_of_range";
   }
   return "?";
 }
 
 namespace {
 
-constexpr double kMaxPosition = 10.0;    // m
-constexpr double kMaxVelocity = 100.0;   // m/s
-constexpr double kMaxForce = 1000.0;     // N
+constexpr double kMaxPosition = 10.0;   // m
+constexpr double kMaxVelocity = 100.0;  // m/s
+constexpr double kMaxForce = 1000.0;    // N
 
 // little-endian writer and reader over a byte span whose size the caller has checked
 class Writer {
@@ -147,7 +154,8 @@ DecodeError Decode(std::span<const std::uint8_t> bytes, DeviceState& out) noexce
   // a non-finite anywhere is reported before an out-of-range one
   DecodeError worst = DecodeError::kNone;
   for (int k = 0; k < kNumFingers; ++k) {
-    for (DecodeError e : {CheckVec(p.position[k], kMaxPosition), CheckVec(p.velocity[k], kMaxVelocity)}) {
+    for (DecodeError e :
+         {CheckVec(p.position[k], kMaxPosition), CheckVec(p.velocity[k], kMaxVelocity)}) {
       if (e == DecodeError::kNonFinite) return e;
       if (e != DecodeError::kNone) worst = e;
     }

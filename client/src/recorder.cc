@@ -102,21 +102,20 @@ nlohmann::json SessionRecordJson(const SessionInfo& info, const HapticLoop& loop
   j["device"] = info.device;
   j["duration_s"] = info.duration_s;
   j["vertices"] = loop.model().num_vertices;
-  j["options"] = {
-      {"period_s", static_cast<double>(o.period_ns) * 1e-9},
-      {"coupling",
-       {{"stiffness", o.coupling.stiffness},
-        {"damping", o.coupling.damping},
-        {"proxy_mass", o.coupling.proxy_mass},
-        {"device_damping", o.coupling.device_damping},
-        {"passivity_margin", o.coupling.PassivityMargin()}}},
-      {"guard",
-       {{"max_force", o.guard.max_force},
-        {"max_rate", o.guard.max_rate},
-        {"watchdog_timeout", o.guard.watchdog_timeout},
-        {"ramp_time", o.guard.ramp_time}}},
-      {"tactile", {{"pitch", o.tactile.pitch}, {"max_force", o.tactile.max_force}}},
-      {"workspace_offset", Vec(o.workspace_offset)}};
+  j["options"] = {{"period_s", static_cast<double>(o.period_ns) * 1e-9},
+                  {"coupling",
+                   {{"stiffness", o.coupling.stiffness},
+                    {"damping", o.coupling.damping},
+                    {"proxy_mass", o.coupling.proxy_mass},
+                    {"device_damping", o.coupling.device_damping},
+                    {"passivity_margin", o.coupling.PassivityMargin()}}},
+                  {"guard",
+                   {{"max_force", o.guard.max_force},
+                    {"max_rate", o.guard.max_rate},
+                    {"watchdog_timeout", o.guard.watchdog_timeout},
+                    {"ramp_time", o.guard.ramp_time}}},
+                  {"tactile", {{"pitch", o.tactile.pitch}, {"max_force", o.tactile.max_force}}},
+                  {"workspace_offset", Vec(o.workspace_offset)}};
   j["summary"] = SummaryJson(info, loop);
 
   nlohmann::json samples;

@@ -1,9 +1,8 @@
 #include "fabric/client/tactile.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 namespace fabric::client {
 
@@ -26,7 +25,8 @@ bool TactileOptions::IsValid(std::string* error) const {
 }
 
 bool PadFrame::IsValid(std::string* error) const {
-  const bool unit = std::fabs(normal.norm() - 1.0) < 1e-6 && std::fabs(column_axis.norm() - 1.0) < 1e-6;
+  const bool unit =
+      std::fabs(normal.norm() - 1.0) < 1e-6 && std::fabs(column_axis.norm() - 1.0) < 1e-6;
   if (!normal.allFinite() || !column_axis.allFinite() || !unit ||
       std::fabs(normal.dot(column_axis)) > 1e-6) {
     if (error) *error = "pad frame: normal and column axis must be orthogonal unit vectors";
@@ -56,8 +56,10 @@ void RenderTactile(const TactileOptions& options, const PadFrame& pad,
 
   // splat each contact's pressing force on its four nearest actuators
   auto splat = [&](double s, double t, double f) {
-    const double cx = std::clamp(s / options.pitch + 0.5 * (kTactileCols - 1), 0.0, kTactileCols - 1.0);
-    const double cy = std::clamp(t / options.pitch + 0.5 * (kTactileRows - 1), 0.0, kTactileRows - 1.0);
+    const double cx =
+        std::clamp(s / options.pitch + 0.5 * (kTactileCols - 1), 0.0, kTactileCols - 1.0);
+    const double cy =
+        std::clamp(t / options.pitch + 0.5 * (kTactileRows - 1), 0.0, kTactileRows - 1.0);
     const int c0 = std::min(static_cast<int>(cx), kTactileCols - 2);
     const int r0 = std::min(static_cast<int>(cy), kTactileRows - 2);
     const double ax = cx - c0, ay = cy - r0;

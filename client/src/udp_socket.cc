@@ -29,7 +29,8 @@ std::string Errno(const std::string& what) { return what + ": " + std::strerror(
 
 Result<UdpEndpoint> ParseUdpUrl(const std::string& url) {
   const std::string scheme = "udp://";
-  if (url.rfind(scheme, 0) != 0) return Error{"device '" + url + "' must look like udp://HOST:PORT"};
+  if (url.rfind(scheme, 0) != 0)
+    return Error{"device '" + url + "' must look like udp://HOST:PORT"};
   const std::string rest = url.substr(scheme.size());
   const auto colon = rest.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == rest.size()) {
@@ -67,7 +68,8 @@ Result<std::unique_ptr<UdpSocket>> UdpSocket::Bind(const UdpEndpoint& local) {
   std::unique_ptr<UdpSocket> s(new UdpSocket());
   s->fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (s->fd_ < 0) return Error{Errno("socket")};
-  if (::bind(s->fd_, reinterpret_cast<const sockaddr*>(&address.value()), sizeof(sockaddr_in)) != 0) {
+  if (::bind(s->fd_, reinterpret_cast<const sockaddr*>(&address.value()), sizeof(sockaddr_in)) !=
+      0) {
     return Error{Errno("bind " + local.host + ":" + std::to_string(local.port))};
   }
   sockaddr_in actual{};

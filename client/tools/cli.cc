@@ -65,11 +65,13 @@ Result<long> Args::Integer(const std::string& name, long fallback) const {
   } catch (...) {
     used = 0;
   }
-  if (used != it->second.size()) return Error{"--" + name + " '" + it->second + "' is not an integer"};
+  if (used != it->second.size())
+    return Error{"--" + name + " '" + it->second + "' is not an integer"};
   return v;
 }
 
-Result<Eigen::Vector3d> Args::Vector(const std::string& name, const Eigen::Vector3d& fallback) const {
+Result<Eigen::Vector3d> Args::Vector(const std::string& name,
+                                     const Eigen::Vector3d& fallback) const {
   auto it = values_.find(name);
   if (it == values_.end()) return fallback;
   std::stringstream s(it->second);
@@ -98,8 +100,10 @@ std::string Usage(const std::string& synopsis, const std::string& description,
   s << "usage: " << synopsis << "\n\n" << description << "\n\noptions:\n";
   for (const auto& o : specs) {
     std::string left = "  --" + o.name + (o.value.empty() ? "" : " " + o.value);
-    if (left.size() < 28) left.resize(28, ' ');
-    else left += "\n" + std::string(28, ' ');
+    if (left.size() < 28)
+      left.resize(28, ' ');
+    else
+      left += "\n" + std::string(28, ' ');
     s << left << o.help << "\n";
   }
   return s.str();

@@ -2,11 +2,10 @@
 // switches, each documented once, so --help and the errors come from the same table.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "fabric/common/result.h"
 

@@ -27,15 +27,18 @@ const std::vector<OptionSpec> kHapticOptions = {
     {"stiffness", "N/M", "virtual coupling stiffness k (default 200)"},
     {"damping", "NS/M", "virtual coupling damping b (default 0.2)"},
     {"proxy-mass", "KG", "mass of the proxy sphere (default 0.002)"},
-    {"device-damping", "NS/M", "the device's physical damping, for the passivity check (default 0.5)"},
+    {"device-damping", "NS/M",
+     "the device's physical damping, for the passivity check (default 0.5)"},
     {"max-force", "N", "clamp on each fingertip force sent (default 2)"},
     {"max-rate", "N/S", "largest change of a fingertip force per second (default 200)"},
     {"watchdog-ms", "MS", "device silence before the force ramps down (default 50)"},
     {"ramp-ms", "MS", "time of the ramp to zero force, and of the soft start (default 20)"},
     {"tactile-pitch-mm", "MM", "actuator pitch of the 5x6 arrays, >= 2.4 (default 2.5)"},
     {"finger-radius-mm", "MM", "radius of a fingertip the scene does not define (default 8)"},
-    {"workspace-offset", "X,Y,Z", "added to device positions to get scene positions, m (default 0,0,0)"},
-    {"max-iterations", "N", "real-time budget: cap on the scene's PCG iterations per step (default: the scene's)"},
+    {"workspace-offset", "X,Y,Z",
+     "added to device positions to get scene positions, m (default 0,0,0)"},
+    {"max-iterations", "N",
+     "real-time budget: cap on the scene's PCG iterations per step (default: the scene's)"},
     {"quiet", "", "print nothing but errors"},
     {"help", "", "show this help"},
 };
@@ -48,11 +51,14 @@ int Fail(const std::string& message, int code) {
 int Haptic(int argc, char** argv) {
   auto parsed = fabric::client::cli::Args::Parse(argc, argv, 2, kHapticOptions);
   const std::string synopsis =
-      "fabric-client haptic --scene SCENE.json --device udp://HOST:PORT --duration S [--record OUT.json] [options]";
+      "fabric-client haptic --scene SCENE.json --device udp://HOST:PORT --duration S [--record "
+      "OUT.json] [options]";
   const std::string description =
-      "Runs a headless haptic session: a 1 kHz loop that reads the newest device packet, moves the\n"
+      "Runs a headless haptic session: a 1 kHz loop that reads the newest device packet, moves "
+      "the\n"
       "proxy fingertips through the virtual coupling, steps the cloth, and sends each fingertip's\n"
-      "clamped coupling force and its 5x6 tactile frame back to the device. The coupling's passivity\n"
+      "clamped coupling force and its 5x6 tactile frame back to the device. The coupling's "
+      "passivity\n"
       "(b_device > k T / 2 + |b|) is checked before the session starts. Prints a summary as JSON.";
   if (!parsed) return Fail(parsed.error(), 2);
   const auto& args = *parsed;
@@ -61,7 +67,8 @@ int Haptic(int argc, char** argv) {
     return 0;
   }
   for (const char* required : {"scene", "device", "duration"}) {
-    if (!args.Has(required)) return Fail(std::string("--") + required + " is required (see --help)", 2);
+    if (!args.Has(required))
+      return Fail(std::string("--") + required + " is required (see --help)", 2);
   }
   auto duration = args.Number("duration", 0);
   if (!duration) return Fail(duration.error(), 2);
@@ -77,16 +84,16 @@ int Haptic(int argc, char** argv) {
   };
   double watchdog_ms = o.guard.watchdog_timeout * 1e3, ramp_ms = o.guard.ramp_time * 1e3;
   double pitch_mm = o.tactile.pitch * 1e3, radius_mm = o.finger_radius * 1e3;
-  for (const NumberOption& n : {NumberOption{"stiffness", &o.coupling.stiffness, 1},
-                                NumberOption{"damping", &o.coupling.damping, 1},
-                                NumberOption{"proxy-mass", &o.coupling.proxy_mass, 1},
-                                NumberOption{"device-damping", &o.coupling.device_damping, 1},
-                                NumberOption{"max-force", &o.guard.max_force, 1},
-                                NumberOption{"max-rate", &o.guard.max_rate, 1},
-                                NumberOption{"watchdog-ms", &watchdog_ms, 1},
-                                NumberOption{"ramp-ms", &ramp_ms, 1},
-                                NumberOption{"tactile-pitch-mm", &pitch_mm, 1},
-                                NumberOption{"finger-radius-mm", &radius_mm, 1}}) {
+  for (const NumberOption& n :
+       {NumberOption{"stiffness", &o.coupling.stiffness, 1},
+        NumberOption{"damping", &o.coupling.damping, 1},
+        NumberOption{"proxy-mass", &o.coupling.proxy_mass, 1},
+        NumberOption{"device-damping", &o.coupling.device_damping, 1},
+        NumberOption{"max-force", &o.guard.max_force, 1},
+        NumberOption{"max-rate", &o.guard.max_rate, 1},
+        NumberOption{"watchdog-ms", &watchdog_ms, 1}, NumberOption{"ramp-ms", &ramp_ms, 1},
+        NumberOption{"tactile-pitch-mm", &pitch_mm, 1},
+        NumberOption{"finger-radius-mm", &radius_mm, 1}}) {
     auto v = args.Number(n.name, *n.target);
     if (!v) return Fail(v.error(), 2);
     *n.target = *v * n.scale;
@@ -114,7 +121,8 @@ int Haptic(int argc, char** argv) {
   if (!socket) return Fail(socket.error(), 1);
 
   fabric::client::SpscQueue<fabric::client::TickRecord> queue(1 << 14);
-  auto loop = fabric::client::HapticLoop::Create(std::move(scene.value()), o, socket->get(), &queue);
+  auto loop =
+      fabric::client::HapticLoop::Create(std::move(scene.value()), o, socket->get(), &queue);
   if (!loop) return Fail(loop.error(), 2);
 
   fabric::client::Recorder recorder(&queue, static_cast<int>(*every));
@@ -129,7 +137,8 @@ int Haptic(int argc, char** argv) {
   fabric::client::SessionInfo info{scene_path, device, *duration, wall, static_cast<int>(*every)};
   if (args.Has("record")) {
     auto written = fabric::client::WriteJsonFile(
-        args.String("record", ""), fabric::client::SessionRecordJson(info, **loop, recorder.records()));
+        args.String("record", ""),
+        fabric::client::SessionRecordJson(info, **loop, recorder.records()));
     if (!written) return Fail(written.error(), 1);
   }
   if (!args.Has("quiet")) std::cout << fabric::client::SummaryJson(info, **loop).dump(2) << "\n";

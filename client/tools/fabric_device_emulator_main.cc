@@ -23,8 +23,9 @@ const std::vector<OptionSpec> kOptions = {
     {"duration", "S", "how long to run, s (required, > 0)"},
     {"record", "FILE", "write what was sent and received (JSON) here"},
     {"record-every", "N", "keep every N-th period in the record's samples (default 10)"},
-    {"origin", "X,Y,Z", "touched point of the cloth's surface, device frame, m (default 0.06,0.06,-0.008,\n"
-                         "                            where examples/figure8-press.json settles)"},
+    {"origin", "X,Y,Z",
+     "touched point of the cloth's surface, device frame, m (default 0.06,0.06,-0.008,\n"
+     "                            where examples/figure8-press.json settles)"},
     {"depth-mm", "MM", "how far the fingertip surface goes below the origin (default 6)"},
     {"travel-mm", "MM", "stroke amplitude and circle radius (default 30)"},
     {"finger-radius-mm", "MM", "fingertip radius the scripts plan with (default 8)"},
@@ -35,7 +36,8 @@ const std::vector<OptionSpec> kOptions = {
     {"delay-ms", "MS", "constant one-way delay added to every packet (default 0)"},
     {"duplicate", "P", "probability a packet is sent twice (default 0)"},
     {"reorder", "P", "probability a packet is held back 3 ms, arriving stale (default 0)"},
-    {"corrupt", "P", "probability a corrupted or stale poisoned packet is sent as well (default 0)"},
+    {"corrupt", "P",
+     "probability a corrupted or stale poisoned packet is sent as well (default 0)"},
     {"seed", "N", "seed of the impairment generator (default 1)"},
     {"silent-after", "S", "stop sending at this time, to trip the host's watchdog (default never)"},
     {"silent-for", "S", "length of the silence, then resume (default: to the end)"},
@@ -55,16 +57,22 @@ int main(int argc, char** argv) {
   const auto& args = *parsed;
   if (args.Has("help")) {
     std::cout << fabric::client::cli::Usage(
-        "fabric-device-emulator --port PORT --script NAME --duration S [--record OUT.json] [options]",
-        "Speaks the device side of the fabrichand UDP protocol (docs/device-protocol.md): binds PORT,\n"
-        "learns the host from its first packet, then sends both fingertips' positions at 1 kHz from a\n"
-        "scripted exploration played through a mass-spring-damper hand, which the host's forces push\n"
-        "back. Loss, delay, duplication, reordering and corruption can be injected. Prints a summary.",
+        "fabric-device-emulator --port PORT --script NAME --duration S [--record OUT.json] "
+        "[options]",
+        "Speaks the device side of the fabrichand UDP protocol (docs/device-protocol.md): binds "
+        "PORT,\n"
+        "learns the host from its first packet, then sends both fingertips' positions at 1 kHz "
+        "from a\n"
+        "scripted exploration played through a mass-spring-damper hand, which the host's forces "
+        "push\n"
+        "back. Loss, delay, duplication, reordering and corruption can be injected. Prints a "
+        "summary.",
         kOptions);
     return 0;
   }
   for (const char* required : {"port", "script", "duration"}) {
-    if (!args.Has(required)) return Fail(std::string("--") + required + " is required (see --help)", 2);
+    if (!args.Has(required))
+      return Fail(std::string("--") + required + " is required (see --help)", 2);
   }
   fabric::client::EmulatorOptions o;
   auto script = fabric::client::ScriptFromString(args.String("script", ""));
@@ -93,12 +101,16 @@ int main(int argc, char** argv) {
        {NumberOption{"depth-mm", &o.script_options.depth, 1e-3},
         NumberOption{"travel-mm", &o.script_options.travel, 1e-3},
         NumberOption{"finger-radius-mm", &o.script_options.finger_radius, 1e-3},
-        NumberOption{"hand-mass", &o.hand.mass, 1}, NumberOption{"hand-stiffness", &o.hand.stiffness, 1},
-        NumberOption{"hand-damping", &o.hand.damping, 1}, NumberOption{"loss", &o.impairment.loss, 1},
+        NumberOption{"hand-mass", &o.hand.mass, 1},
+        NumberOption{"hand-stiffness", &o.hand.stiffness, 1},
+        NumberOption{"hand-damping", &o.hand.damping, 1},
+        NumberOption{"loss", &o.impairment.loss, 1},
         NumberOption{"delay-ms", &o.impairment.delay_s, 1e-3},
         NumberOption{"duplicate", &o.impairment.duplicate, 1},
-        NumberOption{"reorder", &o.impairment.reorder, 1}, NumberOption{"corrupt", &o.impairment.corrupt, 1},
-        NumberOption{"silent-after", &o.silent_after_s, 1}, NumberOption{"silent-for", &o.silent_for_s, 1}}) {
+        NumberOption{"reorder", &o.impairment.reorder, 1},
+        NumberOption{"corrupt", &o.impairment.corrupt, 1},
+        NumberOption{"silent-after", &o.silent_after_s, 1},
+        NumberOption{"silent-for", &o.silent_for_s, 1}}) {
     auto v = args.Number(n.name, *n.target / n.scale);
     if (!v) return Fail(v.error(), 2);
     *n.target = *v * n.scale;

@@ -1,9 +1,9 @@
 // The loop with the solver's contact: a device held at growing depths presses the proxy into a
 // pinned cloth. Synthetic time (Tick(now)), so nothing depends on the machine's speed.
+#include <gtest/gtest.h>
+
 #include <iostream>
 #include <numeric>
-
-#include <gtest/gtest.h>
 
 #include "fabric/client/haptic_loop.h"
 #include "fake_link.h"
@@ -71,10 +71,11 @@ TEST(ContactLoop, PressingDeeperPushesBackHarderAndTheDeviceFeelsTheClothForce) 
     return h;
   };
   const Held shallow = hold(0.002), middle = hold(0.004), deep = hold(0.006);
-  std::cout << "cloth force at 2, 4, 6 mm: " << shallow.cloth_force.z() << ", " << middle.cloth_force.z()
-            << ", " << deep.cloth_force.z() << " N; device " << shallow.device_force.z() << ", "
-            << middle.device_force.z() << ", " << deep.device_force.z() << " N; contacts "
-            << shallow.contacts << ", " << middle.contacts << ", " << deep.contacts << "\n";
+  std::cout << "cloth force at 2, 4, 6 mm: " << shallow.cloth_force.z() << ", "
+            << middle.cloth_force.z() << ", " << deep.cloth_force.z() << " N; device "
+            << shallow.device_force.z() << ", " << middle.device_force.z() << ", "
+            << deep.device_force.z() << " N; contacts " << shallow.contacts << ", "
+            << middle.contacts << ", " << deep.contacts << "\n";
   for (const Held* h : {&shallow, &middle, &deep}) {
     EXPECT_GT(h->contacts, 0);
     EXPECT_GT(h->cloth_force.z(), 0.0);  // the cloth pushes the finger up
@@ -108,7 +109,8 @@ TEST(ContactLoop, APinchSqueezesWithTheCouplingForceAsGrip) {
   for (int i = 0; i < 600; ++i) {
     const double close = std::min(1.0, i / 300.0);
     const double offset = (r + 0.01) + ((r - 0.002) - (r + 0.01)) * close;
-    DeviceState s = testing::DeviceAt(static_cast<std::uint32_t>(i), at + Eigen::Vector3d(0, 0, offset));
+    DeviceState s =
+        testing::DeviceAt(static_cast<std::uint32_t>(i), at + Eigen::Vector3d(0, 0, offset));
     s.status |= kThumbTracked;
     const Eigen::Vector3d thumb = at - Eigen::Vector3d(0, 0, offset);
     s.position[1] = {thumb.x(), thumb.y(), thumb.z()};
@@ -118,12 +120,14 @@ TEST(ContactLoop, APinchSqueezesWithTheCouplingForceAsGrip) {
     pinched = std::max(pinched, state.fingers[loop.sim_finger(0)].num_pinched);
     grip_force = std::max(grip_force, state.fingers[loop.sim_finger(0)].grip);
     // the fingertips never pass through each other (and the cloth between them)
-    const double gap = state.fingers[loop.sim_finger(0)].center.z() - state.fingers[loop.sim_finger(1)].center.z();
+    const double gap =
+        state.fingers[loop.sim_finger(0)].center.z() - state.fingers[loop.sim_finger(1)].center.z();
     EXPECT_GE(gap, 2 * r - 1e-9) << i;
   }
   EXPECT_GT(pinched, 0) << "no vertex was pinched between the fingers";
   // the hand closes 4 mm past the point where the spheres meet: 2 mm of spring on each side
-  EXPECT_NEAR(grip_force, options.coupling.stiffness * 0.002, 0.1 * options.coupling.stiffness * 0.002)
+  EXPECT_NEAR(grip_force, options.coupling.stiffness * 0.002,
+              0.1 * options.coupling.stiffness * 0.002)
       << "the coupling gave the solver no squeeze";
   // each finger is pushed back out: the index up, the thumb down
   HostCommand c;

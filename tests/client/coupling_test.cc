@@ -1,9 +1,9 @@
 #include "fabric/client/coupling.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace fabric::client {
 namespace {
@@ -40,9 +40,11 @@ TEST(CouplingOptions, RejectsStiffnessBeyondTheColgateBound) {
 
 TEST(CouplingOptions, RejectsNonPhysicalValues) {
   std::string error;
-  for (auto change : {+[](CouplingOptions& o) { o.stiffness = 0; }, +[](CouplingOptions& o) { o.damping = -0.1; },
-                      +[](CouplingOptions& o) { o.proxy_mass = 0; }, +[](CouplingOptions& o) { o.device_damping = NAN; },
-                      +[](CouplingOptions& o) { o.period = -1; }}) {
+  for (auto change :
+       {+[](CouplingOptions& o) { o.stiffness = 0; }, +[](CouplingOptions& o) { o.damping = -0.1; },
+        +[](CouplingOptions& o) { o.proxy_mass = 0; },
+        +[](CouplingOptions& o) { o.device_damping = NAN; },
+        +[](CouplingOptions& o) { o.period = -1; }}) {
     CouplingOptions o;
     change(o);
     EXPECT_FALSE(o.IsValid(&error));
@@ -55,7 +57,8 @@ TEST(VirtualCoupling, ProxyFollowsAFreeDeviceWithoutForceAtRest) {
   c.Reset(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   const Eigen::Vector3d target(0.01, -0.02, 0.005);
   Eigen::Vector3d f;
-  for (int i = 0; i < 2000; ++i) f = c.Advance(target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 1e-3);
+  for (int i = 0; i < 2000; ++i)
+    f = c.Advance(target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 1e-3);
   EXPECT_LT((c.proxy_position() - target).norm(), 1e-6);
   EXPECT_LT(f.norm(), 1e-3);
 }

@@ -3,10 +3,9 @@
 // storage, so it allocates nothing after construction (the allocation test relies on it).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstring>
-
-#include <Eigen/Core>
 
 #include "fabric/client/datagram_link.h"
 #include "fabric/client/protocol.h"
@@ -54,7 +53,8 @@ class FakeLink final : public DatagramLink {
   long sent() const { return sent_; }
   // The last datagram the loop sent, decoded (the test fails if it does not decode).
   bool LastCommand(HostCommand& out) const {
-    return Decode(std::span<const std::uint8_t>(last_.data(), last_size_), out) == DecodeError::kNone;
+    return Decode(std::span<const std::uint8_t>(last_.data(), last_size_), out) ==
+           DecodeError::kNone;
   }
 
  private:

@@ -1,8 +1,8 @@
 #include "fabric/client/force_guard.h"
 
-#include <limits>
-
 #include <gtest/gtest.h>
+
+#include <limits>
 
 namespace fabric::client {
 namespace {
@@ -30,7 +30,8 @@ TEST(ForceGuard, ClampsTheMagnitudeKeepingTheDirection) {
 
 TEST(ForceGuard, NonFiniteInputSendsExactlyZero) {
   const ForceGuard g = FullGain(Options());
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     const GuardResult r = g.Apply(Eigen::Vector3d(0.1, bad, 0), Eigen::Vector3d(0.5, 0, 0));
     EXPECT_EQ(r.force, Eigen::Vector3d::Zero());
   }

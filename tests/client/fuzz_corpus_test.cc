@@ -1,6 +1,6 @@
 // Replays the libFuzzer corpus (client/fuzz/corpus) through the fuzz target's checks, so every
 // input the fuzzer kept is re-checked by ctest on every build, with or without clang.
-#include "fuzz_one.h"
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -8,9 +8,8 @@
 #include <set>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "fabric/client/protocol.h"
+#include "fuzz_one.h"
 
 namespace fabric::client {
 namespace {

@@ -2,11 +2,11 @@
 // Time is passed to Tick, so nothing here depends on how fast the machine is.
 #include "fabric/client/haptic_loop.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fake_link.h"
 #include "test_scenes.h"
@@ -47,9 +47,12 @@ struct Fixture {
   }
 };
 
-Eigen::Vector3d Force(const HostCommand& c, int k) { return {c.force[k].x, c.force[k].y, c.force[k].z}; }
+Eigen::Vector3d Force(const HostCommand& c, int k) {
+  return {c.force[k].x, c.force[k].y, c.force[k].z};
+}
 
-// 20 Hz, 5 mm wiggle far above the cloth: the proxy's inertia gives a coupling force without contact
+// 20 Hz, 5 mm wiggle far above the cloth: the proxy's inertia gives a coupling force without
+// contact
 Eigen::Vector3d Wiggle(double t) {
   const double w = 2 * std::numbers::pi * 20;
   return {0.05 + 0.005 * std::sin(w * t), 0.05, 0.15};
@@ -210,20 +213,39 @@ TEST(HapticLoop, CorruptPacketsAreCountedAndNeverActedOn) {
     std::array<std::uint8_t, kDeviceStateSize> b{};
     DeviceState bad = DeviceAt(2 * s + 1, poison);
     switch (s % 5) {
-      case 0: Encode(bad, b); b[1] ^= 0x10; f.link.Push(b); break;                       // magic
-      case 1: Encode(bad, b); b[5] = 7; f.link.Push(b); break;                           // version
-      case 2: Encode(bad, b); f.link.Push(std::span(b.data(), b.size() - 8)); break;     // size
-      case 3: bad.velocity[0].y = std::numeric_limits<double>::infinity();
-              Encode(bad, b); f.link.Push(b); break;                                    // non-finite
-      case 4: bad.position[0].z = 12.0; Encode(bad, b); f.link.Push(b); break;          // absurd
+      case 0:
+        Encode(bad, b);
+        b[1] ^= 0x10;
+        f.link.Push(b);
+        break;  // magic
+      case 1:
+        Encode(bad, b);
+        b[5] = 7;
+        f.link.Push(b);
+        break;  // version
+      case 2:
+        Encode(bad, b);
+        f.link.Push(std::span(b.data(), b.size() - 8));
+        break;  // size
+      case 3:
+        bad.velocity[0].y = std::numeric_limits<double>::infinity();
+        Encode(bad, b);
+        f.link.Push(b);
+        break;  // non-finite
+      case 4:
+        bad.position[0].z = 12.0;
+        Encode(bad, b);
+        f.link.Push(b);
+        break;  // absurd
     }
     f.Tick();
   }
   const LinkCounters& c = f.loop->link_counters();
   EXPECT_EQ(c.accepted, 300u);
   EXPECT_EQ(c.dropped(), 300u);
-  for (DecodeError e : {DecodeError::kWrongMagic, DecodeError::kWrongVersion, DecodeError::kWrongSize,
-                        DecodeError::kNonFinite, DecodeError::kOutOfRange}) {
+  for (DecodeError e :
+       {DecodeError::kWrongMagic, DecodeError::kWrongVersion, DecodeError::kWrongSize,
+        DecodeError::kNonFinite, DecodeError::kOutOfRange}) {
     EXPECT_EQ(c.malformed[static_cast<int>(e)], 60u) << ToString(e);
   }
   for (const TickRecord& r : f.Drain()) {

@@ -1,13 +1,13 @@
 // End to end over real UDP on 127.0.0.1: the haptic loop and the device emulator on their own
 // threads for a few seconds of pressing and stroking the paper's figure-8 scene, with loss,
 // duplication, reordering and corrupt (poisoned) packets injected and a silent spell.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <thread>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "fabric/client/device_emulator.h"
 #include "fabric/client/haptic_loop.h"
@@ -37,7 +37,8 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
 
   EmulatorOptions e;
   e.script = Script::kStrokeWarp;
-  e.impairment = {.loss = 0.02, .duplicate = 0.03, .reorder = 0.03, .corrupt = 0.05, .delay_s = 0.0, .seed = 7};
+  e.impairment = {
+      .loss = 0.02, .duplicate = 0.03, .reorder = 0.03, .corrupt = 0.05, .delay_s = 0.0, .seed = 7};
   e.silent_after_s = 1.8;  // 0.5 s of silence: the watchdog must ramp the force to zero
   e.silent_for_s = 0.5;
   DeviceEmulator emulator(e, device_socket->get());
@@ -70,7 +71,8 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
   // the fingertip touched the cloth: the solver's reaction pushed it back, the device felt the
   // coupling push up, and the tactile frame rendered the pressing force (until saturation)
   int contact_ticks = 0;
-  double max_cloth = 0.0, max_device_up = 0.0, max_tactile = 0.0, mean_device = 0.0, mean_cloth = 0.0;
+  double max_cloth = 0.0, max_device_up = 0.0, max_tactile = 0.0, mean_device = 0.0,
+         mean_cloth = 0.0;
   for (const TickRecord& r : records) {
     if (r.contacts[0] == 0) continue;
     ++contact_ticks;
@@ -87,8 +89,9 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
     }
   }
   EXPECT_GT(contact_ticks, 100);
-  std::cout << "contact ticks " << contact_ticks << ", mean cloth " << mean_cloth / contact_ticks << " N, mean device "
-            << mean_device / contact_ticks << " N, max cloth " << max_cloth << ", max device " << max_device_up << "\n";
+  std::cout << "contact ticks " << contact_ticks << ", mean cloth " << mean_cloth / contact_ticks
+            << " N, mean device " << mean_device / contact_ticks << " N, max cloth " << max_cloth
+            << ", max device " << max_device_up << "\n";
   EXPECT_GT(max_cloth, 0.01);
   // how hard depends on how fast the shared machine lets the loop run (the exact balance of
   // device and cloth force is ContactLoop's, on synthetic time): only that it was pushed back
@@ -97,7 +100,8 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
 
   // the silence tripped the watchdog, and past timeout + ramp the force was exactly zero
   EXPECT_GE(l.stats().watchdog_trips, 1);
-  const auto zero_after = static_cast<std::int64_t>((options.guard.watchdog_timeout + options.guard.ramp_time) * 1e9);
+  const auto zero_after =
+      static_cast<std::int64_t>((options.guard.watchdog_timeout + options.guard.ramp_time) * 1e9);
   int silent_ticks = 0;
   for (const TickRecord& r : records) {
     if (r.packet_age_ns > zero_after + 1'000'000) {
@@ -136,7 +140,8 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
 
   // the session record is readable and says the same
   const std::string path = (std::filesystem::temp_directory_path() /
-                            ("fabric_loopback_" + std::to_string(::getpid()) + ".json")).string();
+                            ("fabric_loopback_" + std::to_string(::getpid()) + ".json"))
+                               .string();
   SessionInfo info{testing::Figure8ScenePath(), "udp://127.0.0.1", duration, duration, 1};
   ASSERT_TRUE(WriteJsonFile(path, SessionRecordJson(info, l, records)).ok());
   std::ifstream in(path);

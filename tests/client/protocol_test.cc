@@ -1,10 +1,10 @@
 #include "fabric/client/protocol.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fabric/client/packet_filter.h"
 
@@ -93,7 +93,8 @@ TEST(Protocol, RejectsWrongSize) {
   const std::vector<std::uint8_t> b = Bytes(SampleDevice(1));
   DeviceState out;
   for (std::size_t n : {std::size_t{0}, std::size_t{10}, kHeaderSize, kDeviceStateSize - 1}) {
-    EXPECT_EQ(Decode(std::span<const std::uint8_t>(b.data(), n), out), DecodeError::kWrongSize) << n;
+    EXPECT_EQ(Decode(std::span<const std::uint8_t>(b.data(), n), out), DecodeError::kWrongSize)
+        << n;
   }
   std::vector<std::uint8_t> longer = b;
   longer.push_back(0);
@@ -125,10 +126,9 @@ TEST(Protocol, RejectsNonFiniteAndAbsurdNumbersAndLeavesOutputAlone) {
   for (double bad : {nan, inf, -inf}) {
     for (int field = 0; field < 12; ++field) {
       DeviceState s = SampleDevice(1);
-      double* slots[12] = {&s.position[0].x, &s.position[0].y, &s.position[0].z,
-                           &s.velocity[0].x, &s.velocity[0].y, &s.velocity[0].z,
-                           &s.position[1].x, &s.position[1].y, &s.position[1].z,
-                           &s.velocity[1].x, &s.velocity[1].y, &s.velocity[1].z};
+      double* slots[12] = {&s.position[0].x, &s.position[0].y, &s.position[0].z, &s.velocity[0].x,
+                           &s.velocity[0].y, &s.velocity[0].z, &s.position[1].x, &s.position[1].y,
+                           &s.position[1].z, &s.velocity[1].x, &s.velocity[1].y, &s.velocity[1].z};
       *slots[field] = bad;
       EXPECT_EQ(Decode(Bytes(s), out), DecodeError::kNonFinite) << field;
     }

@@ -1,11 +1,10 @@
 // The real-time helpers: the SPSC ring and the duration histogram.
-#include "fabric/client/spsc_queue.h"
+#include <gtest/gtest.h>
 
 #include <thread>
 
-#include <gtest/gtest.h>
-
 #include "fabric/client/histogram.h"
+#include "fabric/client/spsc_queue.h"
 
 namespace fabric::client {
 namespace {
@@ -43,7 +42,7 @@ TEST(SpscQueue, NeverBlocksWhenFullAndKeepsOrderAcrossThreads) {
 }
 
 TEST(DurationHistogram, PercentilesAreBinUpperBounds) {
-  DurationHistogram h(1000, 100);  // 1 µs bins to 100 µs
+  DurationHistogram h(1000, 100);                 // 1 µs bins to 100 µs
   for (int i = 1; i <= 1000; ++i) h.Add(i * 50);  // 0.05 .. 50 µs
   EXPECT_EQ(h.count(), 1000u);
   EXPECT_EQ(h.max_ns(), 50000);

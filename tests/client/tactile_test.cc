@@ -1,9 +1,9 @@
 #include "fabric/client/tactile.h"
 
+#include <gtest/gtest.h>
+
 #include <numeric>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace fabric::client {
 namespace {
@@ -66,8 +66,9 @@ TEST(Tactile, SaturatesEachActuatorAtItsMaximum) {
 
 TEST(Tactile, PressureCentreFollowsTheContact) {
   TactileOptions o;
-  for (const Eigen::Vector2d& at : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.003, -0.002),
-                                    Eigen::Vector2d(-0.005, 0.004), Eigen::Vector2d(0.0055, 0.0049)}) {
+  for (const Eigen::Vector2d& at :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.003, -0.002), Eigen::Vector2d(-0.005, 0.004),
+        Eigen::Vector2d(0.0055, 0.0049)}) {
     Contacts c;
     c.Add(kCentre + Eigen::Vector3d(at.x(), at.y(), -0.006), 0.02);
     c.Add(kCentre + Eigen::Vector3d(at.x() + 0.0005, at.y(), -0.006), 0.02);

@@ -16,18 +16,17 @@
 // defaults k = 200 N/m, b = 0.2 N·s/m use 0.3 of the 0.5 available.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 namespace fabric::client {
 
 struct CouplingOptions {
-  double stiffness = 200.0;      // k, N/m
-  double damping = 0.2;          // b, N·s/m
-  double proxy_mass = 0.002;     // m, kg: light, so free-space motion drags little (m a)
-  double device_damping = 0.5;   // b_device, N·s/m: the device's physical damping (data sheet)
-  double period = 1e-3;          // T, s: the haptic loop period
+  double stiffness = 200.0;     // k, N/m
+  double damping = 0.2;         // b, N·s/m
+  double proxy_mass = 0.002;    // m, kg: light, so free-space motion drags little (m a)
+  double device_damping = 0.5;  // b_device, N·s/m: the device's physical damping (data sheet)
+  double period = 1e-3;         // T, s: the haptic loop period
 
   // The passivity margin b_device - (k T / 2 + |b|), N·s/m; positive when passive.
   double PassivityMargin() const;

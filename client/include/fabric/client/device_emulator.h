@@ -7,10 +7,9 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "fabric/client/datagram_link.h"
 #include "fabric/client/hand_script.h"
@@ -26,9 +25,10 @@ struct EmulatorOptions {
   HandOptions hand;
   ImpairmentOptions impairment;
   std::int64_t period_ns = 1'000'000;  // device controller rate
-  double silent_after_s = -1.0;  // stop sending from this time on (< 0: never), to trip the watchdog
-  double silent_for_s = 1e9;     // ... for this long, then resume
-  int record_every = 1;          // keep every n-th period in the record
+  double silent_after_s =
+      -1.0;                   // stop sending from this time on (< 0: never), to trip the watchdog
+  double silent_for_s = 1e9;  // ... for this long, then resume
+  int record_every = 1;       // keep every n-th period in the record
 
   bool IsValid(std::string* error) const;
 };

@@ -12,10 +12,9 @@
 //   always allowed.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace fabric::client {
 

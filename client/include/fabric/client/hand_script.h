@@ -4,11 +4,10 @@
 // that `origin` is the touched point of the cloth's surface (heights are relative to it).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "fabric/client/protocol.h"
 #include "fabric/common/result.h"
@@ -42,7 +41,8 @@ struct FingerTarget {
 };
 
 // The scripted target of both finger slots at time t (s).
-std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOptions& options, double t);
+std::array<FingerTarget, kNumFingers> ScriptTarget(Script script, const ScriptOptions& options,
+                                                   double t);
 
 // The hand's fingertip: m a = k (target - x) + b (v_target - v) + F_device, explicit in the
 // device force (it arrives once per period), semi-implicit Euler in the rest.

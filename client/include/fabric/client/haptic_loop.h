@@ -5,13 +5,12 @@
 // waiting on any other thread; Run() calls it on absolute deadlines of CLOCK_MONOTONIC.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "fabric/client/coupling.h"
 #include "fabric/client/datagram_link.h"
@@ -53,19 +52,19 @@ struct HapticOptions {
 // What one period did, for the recorder (plain values, copied into the SPSC ring).
 struct TickRecord {
   std::int64_t tick = 0;
-  double sim_time = 0.0;            // s
-  std::int64_t step_ns = 0;         // duration of the solver step
-  std::int64_t tick_ns = 0;         // duration of the whole period's work
-  std::int32_t step_status = 0;     // sim::StepStatus
-  std::uint32_t flags = 0;          // kHost* bits sent
+  double sim_time = 0.0;              // s
+  std::int64_t step_ns = 0;           // duration of the solver step
+  std::int64_t tick_ns = 0;           // duration of the whole period's work
+  std::int32_t step_status = 0;       // sim::StepStatus
+  std::uint32_t flags = 0;            // kHost* bits sent
   std::uint32_t device_sequence = 0;  // of the packet acted on (last accepted)
-  std::int64_t packet_age_ns = -1;  // since the last accepted packet; -1: none yet
+  std::int64_t packet_age_ns = -1;    // since the last accepted packet; -1: none yet
   std::array<Eigen::Vector3d, kNumFingers> device{};  // device position acted on (scene frame)
   std::array<Eigen::Vector3d, kNumFingers> proxy{};   // proxy sphere centre
   std::array<Eigen::Vector3d, kNumFingers> force{};   // force sent to the device, N
   std::array<Eigen::Vector3d, kNumFingers> cloth{};   // force the cloth exerts on the sphere, N
   std::array<std::int32_t, kNumFingers> contacts{};
-  std::array<double, kNumFingers> tactile_sum{};      // N
+  std::array<double, kNumFingers> tactile_sum{};  // N
 };
 
 struct LoopStats {
@@ -93,8 +92,8 @@ class HapticLoop {
  public:
   // Compiles the scene (adding the index and thumb fingertips it lacks, driven live by the
   // proxies, with the other finger's friction and restitution when the scene has one), checks
-  // the options (coupling passivity included). Scene finger paths only give the park position. `link` and `records` (may be
-  // null) must outlive the loop.
+  // the options (coupling passivity included). Scene finger paths only give the park position.
+  // `link` and `records` (may be null) must outlive the loop.
   static Result<std::unique_ptr<HapticLoop>> Create(sim::SceneSpec spec, HapticOptions options,
                                                     DatagramLink* link,
                                                     SpscQueue<TickRecord>* records);
@@ -143,7 +142,7 @@ class HapticLoop {
 
   std::array<VirtualCoupling, kNumFingers> coupling_;
   std::array<int, kNumFingers> sim_finger_{-1, -1};
-  std::array<Eigen::Vector3d, kNumFingers> park_{};        // proxy rest until a device sample
+  std::array<Eigen::Vector3d, kNumFingers> park_{};         // proxy rest until a device sample
   std::array<Eigen::Vector3d, kNumFingers> cloth_force_{};  // from the last good step
   std::array<Eigen::Vector3d, kNumFingers> sent_{};         // last force sent
   std::array<double, kNumFingers> grip_{};                  // pinch squeeze from the coupling, N

@@ -26,7 +26,9 @@ struct ImpairmentOptions {
   std::uint32_t seed = 1;
 
   bool IsValid(std::string* error) const;
-  bool any() const { return loss > 0 || duplicate > 0 || reorder > 0 || corrupt > 0 || delay_s > 0; }
+  bool any() const {
+    return loss > 0 || duplicate > 0 || reorder > 0 || corrupt > 0 || delay_s > 0;
+  }
 };
 
 struct ImpairmentCounters {

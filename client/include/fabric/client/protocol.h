@@ -27,17 +27,18 @@ enum class PacketType : std::uint16_t {
 };
 
 // Device status bits (DeviceState::status).
-inline constexpr std::uint32_t kDeviceEnabled = 1u << 0;   // the user has enabled force output
-inline constexpr std::uint32_t kDeviceFault = 1u << 1;     // the controller reports a fault
-inline constexpr std::uint32_t kIndexTracked = 1u << 2;    // finger slot 0 position is valid
-inline constexpr std::uint32_t kThumbTracked = 1u << 3;    // finger slot 1 position is valid
+inline constexpr std::uint32_t kDeviceEnabled = 1u << 0;  // the user has enabled force output
+inline constexpr std::uint32_t kDeviceFault = 1u << 1;    // the controller reports a fault
+inline constexpr std::uint32_t kIndexTracked = 1u << 2;   // finger slot 0 position is valid
+inline constexpr std::uint32_t kThumbTracked = 1u << 3;   // finger slot 1 position is valid
 
 // Host flags (HostCommand::flags).
-inline constexpr std::uint32_t kHostNoDevice = 1u << 0;       // no device packet accepted yet
-inline constexpr std::uint32_t kHostWatchdog = 1u << 1;       // device silent: force ramped down
-inline constexpr std::uint32_t kHostSolveRejected = 1u << 2;  // solve failed: zero force, recovering
-inline constexpr std::uint32_t kHostForceClamped = 1u << 3;   // a finger force hit the clamp
-inline constexpr std::uint32_t kHostRateLimited = 1u << 4;    // a finger force hit the rate limit
+inline constexpr std::uint32_t kHostNoDevice = 1u << 0;  // no device packet accepted yet
+inline constexpr std::uint32_t kHostWatchdog = 1u << 1;  // device silent: force ramped down
+inline constexpr std::uint32_t kHostSolveRejected = 1u
+                                                    << 2;    // solve failed: zero force, recovering
+inline constexpr std::uint32_t kHostForceClamped = 1u << 3;  // a finger force hit the clamp
+inline constexpr std::uint32_t kHostRateLimited = 1u << 4;   // a finger force hit the rate limit
 inline constexpr std::uint32_t kHostTactileSaturated = 1u << 5;  // an actuator is at full level
 
 struct Vec3f64 {
@@ -46,9 +47,9 @@ struct Vec3f64 {
 
 // Device -> host: where the fingertips are.
 struct DeviceState {
-  std::uint32_t sequence = 0;         // +1 per packet sent, wraps
-  std::uint32_t status = 0;           // kDevice* / k*Tracked bits
-  std::uint64_t device_time_ns = 0;   // device clock when sampled (monotonic, any epoch)
+  std::uint32_t sequence = 0;                   // +1 per packet sent, wraps
+  std::uint32_t status = 0;                     // kDevice* / k*Tracked bits
+  std::uint64_t device_time_ns = 0;             // device clock when sampled (monotonic, any epoch)
   std::array<Vec3f64, kNumFingers> position{};  // fingertip end-effector, m (device frame)
   std::array<Vec3f64, kNumFingers> velocity{};  // m/s
 };
@@ -56,10 +57,10 @@ struct DeviceState {
 // Host -> device: what to render.
 struct HostCommand {
   std::uint32_t sequence = 0;
-  std::uint32_t flags = 0;                 // kHost* bits
-  std::uint64_t host_time_ns = 0;          // host clock when sent
-  std::uint32_t echo_sequence = 0;         // sequence of the device packet this answers
-  std::uint64_t echo_device_time_ns = 0;   // its device_time_ns: the device measures latency
+  std::uint32_t flags = 0;                   // kHost* bits
+  std::uint64_t host_time_ns = 0;            // host clock when sent
+  std::uint32_t echo_sequence = 0;           // sequence of the device packet this answers
+  std::uint64_t echo_device_time_ns = 0;     // its device_time_ns: the device measures latency
   std::array<Vec3f64, kNumFingers> force{};  // force to apply to each fingertip, N
   // actuator levels per finger, row-major (5 rows x 6 columns), 0 = off, 255 = full force
   std::array<std::array<std::uint8_t, kTactileCells>, kNumFingers> tactile{};
@@ -75,13 +76,13 @@ inline constexpr std::size_t kMaxDatagramSize = 512;  // receive buffer; anythin
 // type, exact size, numbers.
 enum class DecodeError : std::uint8_t {
   kNone = 0,
-  kWrongSize,     // no complete header, or not the fixed size of its packet type
+  kWrongSize,  // no complete header, or not the fixed size of its packet type
   kWrongMagic,
   kWrongVersion,
-  kWrongType,     // a valid header for the other direction, or an unknown type
-  kNonFinite,     // a NaN or infinity in a position, velocity or force
-  kOutOfRange,    // finite but physically absurd (|position| > 10 m, |velocity| > 100 m/s,
-                  // |force| > 1000 N): a corrupted float, never a real sample
+  kWrongType,   // a valid header for the other direction, or an unknown type
+  kNonFinite,   // a NaN or infinity in a position, velocity or force
+  kOutOfRange,  // finite but physically absurd (|position| > 10 m, |velocity| > 100 m/s,
+                // |force| > 1000 N): a corrupted float, never a real sample
 };
 inline constexpr int kNumDecodeErrors = 7;
 const char* ToString(DecodeError error);

@@ -4,11 +4,10 @@
 #pragma once
 
 #include <atomic>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "fabric/client/haptic_loop.h"
 #include "fabric/client/spsc_queue.h"

@@ -12,28 +12,27 @@
 // actuator saturates at its maximum.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <span>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "fabric/client/protocol.h"
 
 namespace fabric::client {
 
 struct TactileOptions {
-  double pitch = 2.5e-3;               // centre-to-centre actuator spacing, m (rows and columns)
-  double actuator_diameter = 2.4e-3;   // m; the pitch cannot be smaller
-  double max_force = 0.073;            // N per actuator at full level
+  double pitch = 2.5e-3;              // centre-to-centre actuator spacing, m (rows and columns)
+  double actuator_diameter = 2.4e-3;  // m; the pitch cannot be smaller
+  double max_force = 0.073;           // N per actuator at full level
 
   bool IsValid(std::string* error) const;
 };
 
 // Orientation of a fingertip pad in the world (the scene frame).
 struct PadFrame {
-  Eigen::Vector3d normal = Eigen::Vector3d(0.0, 0.0, -1.0);  // outward, unit
+  Eigen::Vector3d normal = Eigen::Vector3d(0.0, 0.0, -1.0);      // outward, unit
   Eigen::Vector3d column_axis = Eigen::Vector3d(1.0, 0.0, 0.0);  // unit, orthogonal to normal
 
   bool IsValid(std::string* error) const;
@@ -41,8 +40,8 @@ struct PadFrame {
 
 struct TactileFrame {
   std::array<double, kTactileCells> force{};  // N per actuator, row-major (5 x 6)
-  bool saturated = false;                      // at least one actuator clipped at max_force
-  double pressing_force = 0.0;                 // what the frame had to render, N (before clipping)
+  bool saturated = false;                     // at least one actuator clipped at max_force
+  double pressing_force = 0.0;                // what the frame had to render, N (before clipping)
 };
 
 // Renders one finger. `contacts` are vertex indices into `x` (positions, 3 nv, m) and
