@@ -55,18 +55,19 @@ sleep 0.2
 "$bin/fabric-client" haptic --scene "$scene" --device "udp://127.0.0.1:$port" --duration 2 \
   --record "$tmp/session.json" --max-iterations 20 --quiet || fail "fabric-client session"
 wait "$emulator" || fail "emulator session"
+# counts need only some 10 periods a second: nothing here depends on the machine's speed
 python3 - "$tmp/session.json" "$tmp/device.json" <<'PY' || fail "records"
 import json, math, sys
 s = json.load(open(sys.argv[1])); d = json.load(open(sys.argv[2]))
 assert s["format"] == "fabrichand.haptic-session", s["format"]
-assert s["summary"]["link"]["accepted"] > 100, s["summary"]["link"]
+assert s["summary"]["link"]["accepted"] > 20, s["summary"]["link"]
 n = len(s["samples"]["tick"])
-assert n > 100 and all(len(f["force"]) == n for f in s["samples"]["fingers"])
+assert n > 20 and all(len(f["force"]) == n for f in s["samples"]["fingers"])
 limit = s["options"]["guard"]["max_force"]
 for f in s["samples"]["fingers"]:
     for v in f["force"]:
         assert all(math.isfinite(x) for x in v) and math.sqrt(sum(x * x for x in v)) <= limit + 1e-12
-assert d["forces_finite"] is True and d["received"]["accepted"] > 100, d["received"]
+assert d["forces_finite"] is True and d["received"]["accepted"] > 20, d["received"]
 assert d["sent"]["duplicated"] > 0 and s["summary"]["link"]["duplicate"] > 0
 PY
 

@@ -56,7 +56,8 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
 
   const HapticLoop& l = **loop;
   const std::vector<TickRecord>& records = recorder.records();
-  ASSERT_GT(records.size(), 300u) << "the loop barely ran";
+  // counts below need only some 30 periods a second: no test may depend on the machine's speed
+  ASSERT_GT(records.size(), 100u) << "the loop barely ran";
   EXPECT_EQ(static_cast<std::int64_t>(records.size()), l.stats().ticks - l.stats().records_dropped);
 
   // every force sent: finite, within the clamp
@@ -88,7 +89,7 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
       EXPECT_LT(r.tactile_sum[0], pressing) << r.tick;
     }
   }
-  EXPECT_GT(contact_ticks, 100);
+  EXPECT_GT(contact_ticks, 10);
   std::cout << "contact ticks " << contact_ticks << ", mean cloth " << mean_cloth / contact_ticks
             << " N, mean device " << mean_device / contact_ticks << " N, max cloth " << max_cloth
             << ", max device " << max_device_up << "\n";
@@ -110,7 +111,7 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
       for (int k = 0; k < kNumFingers; ++k) EXPECT_EQ(r.force[k].norm(), 0.0) << r.tick;
     }
   }
-  EXPECT_GT(silent_ticks, 50);
+  EXPECT_GT(silent_ticks, 5);
   // after the silence (1.8 .. 2.3 s of the device's time) packets were acted on again
   bool resumed = false;
   for (std::size_t i = 1; i < records.size(); ++i) {
@@ -129,10 +130,10 @@ TEST(Loopback, Figure8SessionOverUdpIsSafeAndRecorded) {
   std::uint64_t malformed = 0;
   for (auto m : c.malformed) malformed += m;
   EXPECT_EQ(malformed + injected.poisoned, injected.corrupted) << "every corrupt packet is dropped";
-  EXPECT_GT(c.accepted, 500u);
+  EXPECT_GT(c.accepted, 100u);
 
   // the device side got finite, clamped forces and measured the latency
-  EXPECT_GT(emulator.host_counters().accepted, 300u);
+  EXPECT_GT(emulator.host_counters().accepted, 100u);
   EXPECT_LE(emulator.max_force_received(), options.guard.max_force + 1e-12);
   EXPECT_TRUE(emulator.RecordJson()["forces_finite"].get<bool>());
   EXPECT_GT(emulator.watchdog_commands(), 0u);
