@@ -1,0 +1,33 @@
+# fabric::catalog — fabric records (KES-F values, metadata, versions), the KES -> SI material
+# mapping, and storage (SQLite). Uses sim's material types and nothing of the server.
+find_package(SQLite3 REQUIRED)
+fabric_embed_text(${CMAKE_CURRENT_BINARY_DIR}/seed_json.cc fabric::catalog catalog_seed_json
+                  ${CMAKE_CURRENT_SOURCE_DIR}/data/kes-fabrics.json)
+add_library(fabric_catalog
+  src/berkeley_material.cc
+  src/fabric_json.cc
+  src/fabric_validation.cc
+  src/ids.cc
+  src/kes.cc
+  src/kes_to_material.cc
+  src/seed.cc
+  src/sqlite_db.cc
+  src/sqlite_migrations.cc
+  src/sqlite_store.cc
+  src/sqlite_store_sessions.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/seed_json.cc)
+add_library(fabric::catalog ALIAS fabric_catalog)
+target_include_directories(fabric_catalog PUBLIC include PRIVATE src)
+target_link_libraries(fabric_catalog PUBLIC fabric::sim fabric::common nlohmann_json::nlohmann_json
+                      PRIVATE SQLite::SQLite3 fabric_warnings)
+# Link workaround, to delete when main's sim lands here: sim/src calls cross() and inverse()
+# with only <Eigen/Core> included (their definitions live in <Eigen/Geometry> and <Eigen/LU>),
+# so every program linking sim's Compile fails with undefined references. The lead's fix
+# (model.h and mesh.h include <Eigen/Dense>) is not on main yet; until it is, sim's sources
+# are compiled with <Eigen/Dense> force-included. No sim/ file is changed.
+if(NOT FABRIC_SIM_HAS_EIGEN_DENSE)
+  file(READ ${PROJECT_SOURCE_DIR}/sim/include/fabric/sim/model.h sim_model_header)
+  if(NOT sim_model_header MATCHES "<Eigen/Dense>")
+    target_compile_options(fabric_sim PRIVATE -include Eigen/Dense)
+  endif()
+endif()

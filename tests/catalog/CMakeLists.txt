@@ -1,0 +1,6 @@
+find_package(SQLite3 REQUIRED)
+fabric_add_test(catalog_kes_to_material_test SOURCES kes_to_material_test.cc LIBS fabric::catalog)
+fabric_add_test(catalog_fabric_validation_test SOURCES fabric_validation_test.cc LIBS fabric::catalog)
+fabric_add_test(catalog_fabric_json_test SOURCES fabric_json_test.cc LIBS fabric::catalog)
+fabric_add_test(catalog_seed_test SOURCES seed_test.cc LIBS fabric::catalog)
+fabric_add_test(catalog_sqlite_store_test SOURCES sqlite_store_test.cc LIBS fabric::catalog SQLite::SQLite3)
