@@ -1,7 +1,7 @@
 # The JSON Schemas are compiled into fabric::schemas so every program carries the exact
 # documents it validates against (a fresh install needs no data files beside the binary), with
 # the valijson-based Validator that server, client and tools share.
-set(FABRIC_SCHEMA_FILES scene)
+set(FABRIC_SCHEMA_FILES scene fabric session session-result problem)
 set(embedded "")
 foreach(name ${FABRIC_SCHEMA_FILES})
   string(REPLACE "-" "_" symbol ${name})

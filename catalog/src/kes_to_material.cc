@@ -24,7 +24,7 @@ class Inputs {
   std::optional<double> Get(KesQuantity q, Direction d, const std::string& target) {
     const KesValue& kv = kes_[q];
     if (auto v = kv.at(d)) return v;
-    std::string why = Field(q, d) + " is not given";
+    std::string why = Field(q, d) + ", which the record does not give";
     if (d != Direction::kValue && kv.value) {
       why += " (the source gives one undirected value, not assigned to a direction)";
     }

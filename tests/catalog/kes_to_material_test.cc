@@ -83,7 +83,7 @@ TEST(KesToMaterial, MissingReadingsAreNamedAndNothingIsGuessed) {
   std::string all;
   for (const auto& u : m.unavailable) all += u + "\n";
   EXPECT_NE(all.find("stretch.weft: needs kes.EMT.weft"), std::string::npos) << all;
-  EXPECT_NE(all.find("bend.warp: needs kes.B.warp is not given (the source gives one undirected value"),
+  EXPECT_NE(all.find("bend.warp: needs kes.B.warp, which the record does not give (the source gives one undirected value"),
             std::string::npos)
       << all;
 }
