@@ -1,0 +1,14 @@
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.81 REQUIRED)
+# the end-to-end tests start the real fabric-server binary
+add_library(fabric_server_test_support STATIC server_process.cc)
+target_compile_definitions(fabric_server_test_support PUBLIC FABRIC_SERVER_BINARY="$<TARGET_FILE:fabric-server>")
+target_link_libraries(fabric_server_test_support PUBLIC Boost::headers GTest::gtest nlohmann_json::nlohmann_json
+                      PRIVATE fabric_warnings)
+add_dependencies(fabric_server_test_support fabric-server)
+
+fabric_add_test(server_api_test SOURCES server_api_test.cc LIBS fabric_server_test_support fabric::schemas)
+fabric_add_test(server_robustness_test SOURCES server_robustness_test.cc
+                LIBS fabric_server_test_support SQLite::SQLite3)
+fabric_add_test(server_units_test SOURCES request_target_test.cc static_files_test.cc job_pool_test.cc
+                headless_probe_test.cc auth_test.cc LIBS fabric::server)
