@@ -10,5 +10,5 @@ add_dependencies(fabric_server_test_support fabric-server)
 fabric_add_test(server_api_test SOURCES server_api_test.cc LIBS fabric_server_test_support fabric::schemas)
 fabric_add_test(server_robustness_test SOURCES server_robustness_test.cc
                 LIBS fabric_server_test_support SQLite::SQLite3)
-fabric_add_test(server_units_test SOURCES request_target_test.cc static_files_test.cc job_pool_test.cc
+fabric_add_test(server_units_test SOURCES api_route_test.cc request_target_test.cc static_files_test.cc job_pool_test.cc
                 headless_probe_test.cc auth_test.cc LIBS fabric::server)
