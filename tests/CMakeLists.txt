@@ -1,3 +1,5 @@
 add_subdirectory(sim)
+add_subdirectory(scene)
+add_subdirectory(tools)
 add_subdirectory(catalog)
 add_subdirectory(server)
