@@ -20,14 +20,3 @@ add_library(fabric::catalog ALIAS fabric_catalog)
 target_include_directories(fabric_catalog PUBLIC include PRIVATE src)
 target_link_libraries(fabric_catalog PUBLIC fabric::sim fabric::common nlohmann_json::nlohmann_json
                       PRIVATE SQLite::SQLite3 fabric_warnings)
-# Link workaround, to delete when main's sim lands here: sim/src calls cross() and inverse()
-# with only <Eigen/Core> included (their definitions live in <Eigen/Geometry> and <Eigen/LU>),
-# so every program linking sim's Compile fails with undefined references. The lead's fix
-# (model.h and mesh.h include <Eigen/Dense>) is not on main yet; until it is, sim's sources
-# are compiled with <Eigen/Dense> force-included. No sim/ file is changed.
-if(NOT FABRIC_SIM_HAS_EIGEN_DENSE)
-  file(READ ${PROJECT_SOURCE_DIR}/sim/include/fabric/sim/model.h sim_model_header)
-  if(NOT sim_model_header MATCHES "<Eigen/Dense>")
-    target_compile_options(fabric_sim PRIVATE -include Eigen/Dense)
-  endif()
-endif()

@@ -301,5 +301,35 @@ TEST_F(ServerTest, UnknownRoutesAndMethods) {
   EXPECT_EQ(Http(server_->port(), "PUT", "/api/v1/fabrics", "{}", {{"Content-Type", "application/json"}}).status, 405);
 }
 
+TEST_F(ServerTest, CreatorsCancelTheirSessions) {
+  const std::string id = CreateFabric();
+  auto s = Send("POST", "/api/v1/sessions", "viewer", json{{"fabric_id", id}, {"kind", "haptic"}}.dump());
+  ASSERT_EQ(s.status, 201);
+  const std::string url = "/api/v1/sessions/" + json::parse(s.body)["id"].get<std::string>();
+  EXPECT_EQ(Send("DELETE", url, "viewer2", "").status, 403);
+  EXPECT_EQ(Send("GET", url, "viewer2", "").status, 403);
+  auto cancelled = Send("DELETE", url, "viewer", "");
+  ASSERT_EQ(cancelled.status, 200);
+  EXPECT_EQ(json::parse(cancelled.body)["state"], "cancelled");
+  EXPECT_EQ(Send("DELETE", url, "viewer", "").status, 409);  // already over
+  const json result = {{"fabric", {{"id", id}, {"version", 1}}}, {"origin", "haptic-client"}, {"dt", 0.001},
+                       {"fingers", json::array()}, {"summary", json::object()}};
+  EXPECT_EQ(Send("PUT", url + "/result", "viewer", result.dump(), {{"Idempotency-Key", "k"}}).status, 409);
+  EXPECT_EQ(Send("GET", "/api/v1/sessions/s-nope", "admin", "").status, 404);
+}
+
+class FullQueueTest : public ServerTest {
+ protected:
+  std::vector<std::string> ServerArgs() override { return {"--queue-limit", "0"}; }
+};
+
+TEST_F(FullQueueTest, HeadlessSessionsBeyondTheQueueAre503) {
+  const std::string id = CreateFabric();
+  auto r = Send("POST", "/api/v1/sessions", "viewer", json{{"fabric_id", id}, {"kind", "headless"}, {"probe", "stroke"}}.dump());
+  EXPECT_EQ(r.status, 503);
+  EXPECT_EQ(r.header("retry-after"), "5");
+  EXPECT_NE(Get("/metrics").body.find("fabric_headless_jobs_total{outcome=\"rejected\"} 1"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace fabric::server::testing
