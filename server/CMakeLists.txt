@@ -18,6 +18,7 @@ add_library(fabric_server
   src/metrics.cc
   src/problem.cc
   src/request_target.cc
+  src/response_cache.cc
   src/server_options.cc
   src/static_files.cc
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_json.cc)

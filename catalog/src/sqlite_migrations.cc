@@ -7,7 +7,7 @@ namespace fabric::catalog::sqlite {
 namespace {
 
 // Append only: a released migration is never edited.
-constexpr std::array<const char*, 1> kMigrations = {
+constexpr std::array<const char*, 2> kMigrations = {
     // 1: fabrics with immutable versions, KES readings for range filters, tokens, sessions
     R"sql(
 CREATE TABLE fabrics (
@@ -79,6 +79,17 @@ CREATE TRIGGER session_results_no_update BEFORE UPDATE ON session_results
   BEGIN SELECT RAISE(ABORT, 'session results are uploaded once'); END;
 CREATE TRIGGER session_results_no_delete BEFORE DELETE ON session_results
   BEGIN SELECT RAISE(ABORT, 'session results are never deleted'); END;
+)sql",
+    // 2: a catalogue generation, bumped by every new fabric version in the same transaction,
+    // so any process can tell cheaply whether its cached fabric responses are still current
+    R"sql(
+CREATE TABLE catalog_generation (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  value INTEGER NOT NULL
+);
+INSERT INTO catalog_generation (id, value) VALUES (1, 0);
+CREATE TRIGGER fabric_versions_bump_generation AFTER INSERT ON fabric_versions
+  BEGIN UPDATE catalog_generation SET value = value + 1 WHERE id = 1; END;
 )sql",
 };
 

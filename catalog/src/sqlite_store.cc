@@ -254,6 +254,15 @@ Outcome<int> SqliteStore::CountFabrics() {
   });
 }
 
+Outcome<std::int64_t> SqliteStore::CatalogGeneration() {
+  return Guard<std::int64_t>([&] {
+    ReaderLease conn(*this);
+    Query q(*conn, "SELECT value FROM catalog_generation WHERE id = 1");
+    if (!q.Step()) throw SqliteError("catalog_generation is empty", SQLITE_CORRUPT);
+    return Outcome<std::int64_t>::Ok(q.Int(0));
+  });
+}
+
 Outcome<bool> SqliteStore::Ping() {
   return Guard<bool>([&] {
     ReaderLease conn(*this);

@@ -25,6 +25,7 @@ class SqliteStore final : public Store {
   Outcome<std::vector<FabricVersion>> ListVersions(const std::string& fabric_id) override;
   Outcome<FabricPage> ListFabrics(const FabricQuery& query) override;
   Outcome<int> CountFabrics() override;
+  Outcome<std::int64_t> CatalogGeneration() override;
 
   Outcome<SessionRecord> CreateSession(const SessionRecord& session) override;
   Outcome<SessionRecord> GetSession(const std::string& id) override;

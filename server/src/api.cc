@@ -8,6 +8,7 @@
 #include "fabric/schemas/schemas.h"
 #include "fabric/server/static_files.h"
 #include "headless_runner.h"
+#include "response_cache.h"
 
 namespace fabric::server {
 std::string_view openapi_json();  // embedded by CMake from server/openapi.json
@@ -66,6 +67,38 @@ Response Static(Ctx& ctx) {
   return Text(ctx, content.str(), ContentTypeFor(*file).c_str());
 }
 
+// GET of a fabric resource through the cache (see response_cache.h)
+Response CachedFabricRead(Ctx& ctx, ResponseCache& cache) {
+  ctx.route = "/api/v1/fabrics/*";
+  if (auto denied = RequireRead(ctx)) return *denied;
+  auto generation = ctx.services.store.CatalogGeneration();
+  if (!generation.ok()) return HandleFabrics(ctx);
+  const std::string key(ctx.req.target());
+  Response res;
+  if (auto hit = cache.Find(key, *generation.value)) {
+    ctx.route = hit->route;
+    res = Response{http::status::ok, ctx.req.version()};
+    for (const auto& [name, value] : hit->headers) res.set(name, value);
+    res.body() = std::move(hit->body);
+    res.prepare_payload();
+  } else {
+    // render the full 200 for the cache, whatever this caller's If-None-Match says
+    Request plain = ctx.req;
+    plain.erase(http::field::if_none_match);
+    Ctx inner{plain, ctx.target, ctx.auth, ctx.services, ctx.route};
+    res = HandleFabrics(inner);
+    ctx.route = inner.route;
+    cache.Put(key, *generation.value, inner.route, res);
+  }
+  res.keep_alive(ctx.req.keep_alive());
+  if (res.result() == http::status::ok && IfNoneMatchHits(ctx.req, std::string(res[http::field::etag]))) {
+    res.result(http::status::not_modified);
+    res.body().clear();
+    res.content_length(0);
+  }
+  return res;
+}
+
 }  // namespace
 
 struct Api::Impl {
@@ -80,6 +113,7 @@ struct Api::Impl {
   Validators validators_;
   HeadlessRunner headless_;
   Services services_;
+  ResponseCache cache_;
 };
 
 Api::Api(catalog::Store& store, JobPool& jobs, Metrics& metrics, ApiConfig config)
@@ -107,7 +141,12 @@ Response Api::Route(const Request& req, std::string* route) {
           if (auto denied = RequireRead(ctx)) return *denied;
           return Text(ctx, openapi_json(), "application/json");
         }
-        if (seg.size() >= 3 && seg[2] == "fabrics") return HandleFabrics(ctx);
+        if (seg.size() >= 3 && seg[2] == "fabrics") {
+          // results depend on the caller's role; everything else under fabrics is cacheable
+          const bool results = seg.size() == 5 && seg[4] == "results";
+          if (req.method() == http::verb::get && !results) return CachedFabricRead(ctx, impl_->cache_);
+          return HandleFabrics(ctx);
+        }
         if (seg.size() >= 3 && seg[2] == "sessions") return HandleSessions(ctx);
         ctx.route = "/api/v1/*";
         return Fail(ctx, http::status::not_found, "Not found", "no such resource");

@@ -87,6 +87,21 @@ TEST_F(SqliteStoreTest, EditsMakeNewVersionsAndOldOnesStay) {
   EXPECT_EQ(store_->AddVersion("nope", spec, "x", std::nullopt).code, StoreCode::kNotFound);
 }
 
+TEST_F(SqliteStoreTest, GenerationChangesWithEveryNewVersionOnly) {
+  const auto g0 = *store_->CatalogGeneration().value;
+  auto v1 = store_->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
+  const auto g1 = *store_->CatalogGeneration().value;
+  EXPECT_NE(g1, g0);
+  SessionRecord s;
+  s.fabric_id = v1.value->fabric_id;
+  s.fabric_version = 1;
+  s.created_by = Token();
+  ASSERT_TRUE(store_->CreateSession(s).ok());
+  EXPECT_EQ(*store_->CatalogGeneration().value, g1);  // sessions do not touch fabric reads
+  ASSERT_TRUE(store_->AddVersion(v1.value->fabric_id, testing::CompleteKesFabric(), "bob", std::nullopt).ok());
+  EXPECT_NE(*store_->CatalogGeneration().value, g1);
+}
+
 TEST_F(SqliteStoreTest, StoredVersionsCannotBeUpdatedOrDeletedEvenDirectly) {
   auto v1 = store_->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
   ASSERT_TRUE(v1.ok());

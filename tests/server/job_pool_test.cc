@@ -51,7 +51,7 @@ TEST(JobPool, DeadlineStopsAJob) {
 }
 
 TEST(JobPool, ShutdownDropsQueuedJobs) {
-  JobPool pool(1, 4, 60s);
+  JobPool pool(1, 1000000, 60s);  // submitting fails only once stopping
   std::promise<void> started, release;
   std::shared_future<void> gate = release.get_future().share();
   std::atomic<int> dropped{0};
@@ -60,9 +60,15 @@ TEST(JobPool, ShutdownDropsQueuedJobs) {
   pool.TrySubmit({"q1", [](const JobControl&) {}, [&] { ++dropped; }});
   pool.TrySubmit({"q2", [](const JobControl&) {}, [&] { ++dropped; }});
   std::thread t([&] { pool.Shutdown(); });
+  // Shutdown has taken the queue once submitting fails; jobs that slipped in before count too
+  int queued = 2;
+  for (int i = 0; pool.TrySubmit({"p" + std::to_string(i), [](const JobControl&) {}, [&] { ++dropped; }}); ++i) {
+    ++queued;
+    std::this_thread::yield();
+  }
   release.set_value();
   t.join();
-  EXPECT_EQ(dropped.load(), 2);
+  EXPECT_EQ(dropped.load(), queued);
   EXPECT_FALSE(pool.TrySubmit({"late", [](const JobControl&) {}, {}}));
 }
 

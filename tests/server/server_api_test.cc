@@ -318,6 +318,18 @@ TEST_F(ServerTest, CreatorsCancelTheirSessions) {
   EXPECT_EQ(Send("GET", "/api/v1/sessions/s-nope", "admin", "").status, 404);
 }
 
+TEST_F(ServerTest, AWriteThroughAnotherProcessIsSeenAtOnce) {
+  EXPECT_EQ(FabricCount(), 15);  // now cached by this server
+  auto other = ServerProcess::Start(db_);
+  ASSERT_TRUE(other);
+  auto r = Http(other->port(), "POST", "/api/v1/fabrics", TestFabricUpload("from the other server").dump(),
+                Auth(tokens_["designer"]));
+  ASSERT_EQ(r.status, 201);
+  EXPECT_EQ(FabricCount(), 16);
+  const std::string id = json::parse(r.body)["id"];
+  EXPECT_EQ(Get("/api/v1/fabrics/" + id).status, 200);
+}
+
 class FullQueueTest : public ServerTest {
  protected:
   std::vector<std::string> ServerArgs() override { return {"--queue-limit", "0"}; }

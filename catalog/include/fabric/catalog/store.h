@@ -107,6 +107,9 @@ class Store {
   virtual Outcome<std::vector<FabricVersion>> ListVersions(const std::string& fabric_id) = 0;
   virtual Outcome<FabricPage> ListFabrics(const FabricQuery& query) = 0;
   virtual Outcome<int> CountFabrics() = 0;
+  // A number that changes whenever any fabric or version is added, by any process: the key
+  // for caches of fabric reads.
+  virtual Outcome<std::int64_t> CatalogGeneration() = 0;
 
   virtual Outcome<SessionRecord> CreateSession(const SessionRecord& session) = 0;
   virtual Outcome<SessionRecord> GetSession(const std::string& id) = 0;
