@@ -143,6 +143,12 @@ catalog::FabricSpec* CheckedSpec(Ctx& ctx, std::optional<Response>& error, catal
   return &out;
 }
 
+// who uploaded: the token's label, role and id (labels need not be unique)
+std::string Uploader(const Ctx& ctx) {
+  const Principal& p = ctx.auth.principal;
+  return p.label + " (" + ToString(p.role) + " token " + std::to_string(p.token_id) + ")";
+}
+
 Response Created(Ctx& ctx, const catalog::FabricVersion& v) {
   Response res = JsonResponse(ctx, http::status::created, Full(v));
   res.set(http::field::location, FabricUrl(v.fabric_id) + "/versions/" + std::to_string(v.version));
@@ -155,7 +161,7 @@ Response Create(Ctx& ctx) {
   std::optional<Response> error;
   catalog::FabricSpec spec;
   if (!CheckedSpec(ctx, error, spec)) return *error;
-  auto v = ctx.services.store.CreateFabric(spec, ctx.auth.principal.label, spec.name, false);
+  auto v = ctx.services.store.CreateFabric(spec, Uploader(ctx), spec.name, false);
   if (!v.ok()) return FromStore(ctx, v.code, v.message);
   return Created(ctx, *v.value);
 }
@@ -178,7 +184,7 @@ Response AddVersion(Ctx& ctx, const std::string& id) {
     }
     expected = latest.value->version;
   }
-  auto v = ctx.services.store.AddVersion(id, spec, ctx.auth.principal.label, expected);
+  auto v = ctx.services.store.AddVersion(id, spec, Uploader(ctx), expected);
   if (!v.ok()) {
     if (v.code == catalog::StoreCode::kConflict && expected) {
       return Fail(ctx, http::status::precondition_failed, "Precondition failed", v.message);

@@ -82,7 +82,9 @@ TEST_F(ServerTest, OnlyDesignersAndAdminsWriteFabrics) {
   EXPECT_EQ(Send("POST", "/api/v1/fabrics", "viewer", body).status, 403);
   EXPECT_EQ(Send("POST", "/api/v1/fabrics", "reviewer", body).status, 403);
   EXPECT_EQ(FabricCount(), 15);
-  EXPECT_EQ(Send("POST", "/api/v1/fabrics", "designer", body).status, 201);
+  auto by_designer = Send("POST", "/api/v1/fabrics", "designer", body);
+  ASSERT_EQ(by_designer.status, 201);
+  EXPECT_NE(json::parse(by_designer.body)["uploaded_by"].get<std::string>().find("designer token"), std::string::npos);
   EXPECT_EQ(Send("POST", "/api/v1/fabrics", "admin", body).status, 201);
   EXPECT_EQ(FabricCount(), 17);
 }
