@@ -115,7 +115,7 @@ TEST_F(ServerTest, SigtermFinishesTheRequestInFlight) {
     return true;
   };
   ASSERT_TRUE(send_all(head + body.substr(0, body.size() / 2)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the server start reading it
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the server start reading it
   server_->Signal(SIGTERM);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_TRUE(send_all(body.substr(body.size() / 2)));
@@ -142,7 +142,12 @@ TEST_F(ServerTest, KillNineMidBurstLosesNoAcknowledgedWrite) {
   std::vector<std::pair<std::string, std::string>> acked;  // id, name
   std::atomic<bool> stop{false};
   std::atomic<int> count{0};
+  std::atomic<int> writing{2};
   auto writer = [&](const std::string& role) {
+    struct Done {
+      std::atomic<int>& n;
+      ~Done() { --n; }
+    } done{writing};
     for (int i = 0; !stop; ++i) {
       const std::string name = role + "-" + std::to_string(i);
       auto r = Send("POST", "/api/v1/fabrics", role, TestFabricUpload(name).dump());
@@ -153,12 +158,14 @@ TEST_F(ServerTest, KillNineMidBurstLosesNoAcknowledgedWrite) {
     }
   };
   std::thread a(writer, "designer"), b(writer, "admin");
-  while (count < 40) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (count < 40 && writing > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const bool both_writing = writing.load() == 2;
   server_->Signal(SIGKILL);  // while both writers have requests in flight
   EXPECT_EQ(server_->Wait(), 128 + SIGKILL);
   stop = true;
   a.join();
   b.join();
+  ASSERT_TRUE(both_writing) << "a writer stopped before the kill";
 
   StartServer();
   for (const auto& [id, name] : acked) {
