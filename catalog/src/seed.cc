@@ -21,6 +21,14 @@ void SplitFibreWeave(const std::string& text, FabricSpec& spec) {
   const std::string marker = "; construction: ";
   const auto at = text.find(marker);
   if (at == std::string::npos) {
+    // "100% cotton, plain weave": the source names the weave after a comma
+    const auto comma = text.rfind(", ");
+    const std::string tail = comma == std::string::npos ? "" : text.substr(comma + 2);
+    if (tail.size() > 6 && tail.compare(tail.size() - 6, 6, " weave") == 0) {
+      spec.composition = text.substr(0, comma);
+      spec.weave = tail;
+      return;
+    }
     spec.composition = text;
     return;
   }

@@ -57,6 +57,17 @@ TEST(Seed, BerkeleyFabricsAreOtherInstrumentWithRawDataKept) {
   EXPECT_FALSE(m.material);
 }
 
+TEST(Seed, CompositionAndWeaveAreSplitOnlyWhereTheSourceNamesBoth) {
+  auto seeds = ParseSeed(EmbeddedSeedText());
+  ASSERT_TRUE(seeds);
+  const FabricSpec& a = Find(*seeds, "matsudaira2015-a").spec;
+  EXPECT_EQ(a.composition, "100% cotton");
+  EXPECT_EQ(a.weave, "plain weave");
+  const FabricSpec& c = Find(*seeds, "matsudaira2015-c").spec;
+  EXPECT_EQ(c.composition, "polyester (stated only by the name; no percentage given)");
+  EXPECT_EQ(c.weave, "");  // not stated
+}
+
 TEST(Seed, TripicchioBendingIsDerivedFromTheSiValue) {
   auto seeds = ParseSeed(EmbeddedSeedText());
   ASSERT_TRUE(seeds);
