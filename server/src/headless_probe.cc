@@ -17,16 +17,21 @@ constexpr int kResolution = 15;     // vertices per side
 constexpr double kRadius = 0.008;   // m, fingertip sphere
 constexpr double kDt = 1e-3;        // s
 constexpr int kSampleEvery = 10;    // steps between recorded samples
+// squeeze of the scripted pinch, N: a light pinch (a modelling choice of the script, not a
+// measurement; the haptic client takes it from the user's hand instead)
+constexpr double kPinchGrip = 1.0;
 
 struct Script {
   std::vector<sim::FingerSpec> fingers;
   std::vector<sim::GridEdge> pinned_edges;
   double duration = 0.0;
   double depth = 0.0;  // intended indentation of the index finger below the rest plane, m
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // m/s²
 };
 
-sim::FingerSpec Finger(const char* name, std::vector<sim::Keyframe> path) {
+sim::FingerSpec Finger(const char* name, std::vector<sim::Keyframe> path, double grip = 0.0) {
   sim::FingerSpec f;
+  f.grip = grip;
   f.name = name;
   f.radius = kRadius;
   f.path = std::move(path);
@@ -57,38 +62,22 @@ Script MakeScript(Probe probe) {
       s.duration = 1.4;
       break;
     case Probe::kPinch: {
-      // swatch pinned along y-, hanging free at y+; pinch 1.5 cm in from the free edge
-      const double y = kSwatch - 0.015;
+      // a swatch hanging from its top edge (y+) with gravity in its plane, pinched from both
+      // faces 1.5 cm above its free hem
+      const double y = 0.015;
       const double gap = kRadius - 0.001;  // centres end 1 mm closer than touching the plane
       s.depth = 0.0;
-      s.pinned_edges = {sim::GridEdge::kYMinus};
-      s.fingers = {Finger("index", {{0.0, V(c, y, above)}, {0.4, V(c, y, gap)}, {0.8, V(c, y, gap)}, {1.1, V(c, y, above)}}),
-                   Finger("thumb", {{0.0, V(c, y, -above)}, {0.4, V(c, y, -gap)}, {0.8, V(c, y, -gap)}, {1.1, V(c, y, -above)}})};
+      s.gravity = Eigen::Vector3d(0.0, -9.81, 0.0);
+      s.pinned_edges = {sim::GridEdge::kYPlus};
+      s.fingers = {Finger("index", {{0.0, V(c, y, above)}, {0.4, V(c, y, gap)}, {0.8, V(c, y, gap)}, {1.1, V(c, y, above)}},
+                          kPinchGrip),
+                   Finger("thumb", {{0.0, V(c, y, -above)}, {0.4, V(c, y, -gap)}, {0.8, V(c, y, -gap)}, {1.1, V(c, y, -above)}},
+                          kPinchGrip)};
       s.duration = 1.2;
       break;
     }
   }
   return s;
-}
-
-// the path's centre and velocity at t: linear between keyframes, held outside them
-void PathAt(const sim::FingerSpec& f, double t, Eigen::Vector3d& center, Eigen::Vector3d& velocity) {
-  const auto& p = f.path;
-  velocity.setZero();
-  if (t <= p.front().t) {
-    center = p.front().center;
-    return;
-  }
-  for (size_t i = 1; i < p.size(); ++i) {
-    if (t <= p[i].t) {
-      const double span = p[i].t - p[i - 1].t;
-      const double a = (t - p[i - 1].t) / span;
-      center = (1 - a) * p[i - 1].center + a * p[i].center;
-      velocity = (p[i].center - p[i - 1].center) / span;
-      return;
-    }
-  }
-  center = p.back().center;
 }
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -120,6 +109,8 @@ Result<nlohmann::json> RunProbe(const sim::Material& material, Probe probe, cons
   spec.mesh = std::move(grid.value());
   spec.material = material;
   spec.dt = kDt;
+  spec.gravity = script.gravity;
+  spec.solver.max_iterations = 400;  // the pinch hit the default cap of 100 in most steps
   spec.fingers = script.fingers;
   for (auto edge : script.pinned_edges) {
     for (int v : sim::GridEdgeVertices(spec.mesh, edge)) spec.pinned.push_back(v);
@@ -130,76 +121,83 @@ Result<nlohmann::json> RunProbe(const sim::Material& material, Probe probe, cons
   if (!model) return Error{"the solver refused the probe scene: " + model.error()};
   sim::State state = sim::MakeState(*model);
 
-  // contact is available when the solver allocated one FingerState per scene finger
-  const bool contact = state.fingers.size() == script.fingers.size();
+  // fingertip contact exists when the solver allocated one FingerState per scene finger
+  if (state.fingers.size() != script.fingers.size()) {
+    return Error{"this solver build has no fingertip contact, so a probe has no forces to report"};
+  }
   const int steps = static_cast<int>(std::lround(script.duration / kDt));
-  nlohmann::json t_samples = nlohmann::json::array(), min_z = nlohmann::json::array(),
-                 pin_z = nlohmann::json::array();
-  std::vector<nlohmann::json> positions(script.fingers.size(), nlohmann::json::array());
-  std::vector<nlohmann::json> forces(script.fingers.size(), nlohmann::json::array());
-  std::vector<double> peak_normal(script.fingers.size(), 0.0);
-  long not_converged = 0;
+  const size_t nf = script.fingers.size();
+  // cloth measures along gravity: sag = the largest displacement downwards from rest, support =
+  // what the pins hold up (the swatch's weight once it has settled and no finger pushes)
+  const Eigen::Vector3d down = script.gravity.normalized();
+  nlohmann::json t_samples = nlohmann::json::array(), sag = nlohmann::json::array(),
+                 support = nlohmann::json::array();
+  std::vector<nlohmann::json> positions(nf, nlohmann::json::array()), forces(nf, nlohmann::json::array());
+  std::vector<double> peak_normal(nf, 0.0), peak_force(nf, 0.0);
+  double drag_sum = 0.0;  // stroke: the force against the motion while the finger slides
+  long drag_steps = 0, pinched_steps = 0, not_converged = 0;
   int max_iterations = 0;
 
   for (int step = 0; step < steps; ++step) {
     if (control.ShouldStop()) {
       return Error{control.TimedOut() ? "the probe ran past its time limit" : "cancelled"};
     }
-    const double t = state.time;
-    std::vector<Eigen::Vector3d> centers(script.fingers.size());
-    for (size_t k = 0; k < script.fingers.size(); ++k) {
-      Eigen::Vector3d v;
-      PathAt(script.fingers[k], t + kDt, centers[k], v);  // where the finger is at the step's end
-      if (contact) {
-        state.fingers[k].center = centers[k];
-        state.fingers[k].velocity = v;
-      }
-    }
+    sim::SetFingersFromPaths(*model, state);  // centre at the step's start, mean velocity over it
     const sim::StepStatus status = sim::Step(*model, state);
     if (status == sim::StepStatus::kNotConverged) ++not_converged;
     max_iterations = std::max(max_iterations, state.last_solve.iterations);
+    for (size_t k = 0; k < nf; ++k) {
+      const auto& f = state.fingers[k];
+      peak_normal[k] = std::max(peak_normal[k], std::abs(f.force.z()));
+      peak_force[k] = std::max(peak_force[k], f.force.norm());
+      if (k == 0 && probe == Probe::kStroke && f.velocity.x() > 0.0 && !f.contacts.empty()) {
+        drag_sum += -f.force.x();  // the cloth pulls the finger back, against +x
+        ++drag_steps;
+      }
+    }
+    if (nf == 2 && state.fingers[0].num_pinched > 0) ++pinched_steps;
     if ((step + 1) % kSampleEvery != 0) continue;
     // sample
     t_samples.push_back(state.time);
-    double lowest = 0.0, reaction = 0.0;
-    for (int i = 0; i < model->num_vertices; ++i) lowest = std::min(lowest, state.x[3 * i + 2]);
-    for (int v : model->pinned) reaction += state.reaction[3 * v + 2];
-    min_z.push_back(lowest);
-    pin_z.push_back(reaction);
-    for (size_t k = 0; k < script.fingers.size(); ++k) {
-      positions[k].push_back(Vec(centers[k]));
-      if (!contact) continue;
-      const Eigen::Vector3d f = state.fingers[k].force;
-      forces[k].push_back(Vec(f));
-      peak_normal[k] = std::max(peak_normal[k], std::abs(f.z()));
+    double deepest = 0.0, held = 0.0;
+    for (int i = 0; i < model->num_vertices; ++i) {
+      deepest = std::max(deepest, (state.x.segment<3>(3 * i) - model->rest_positions[static_cast<size_t>(i)]).dot(down));
+    }
+    for (int v : model->pinned) held -= state.reaction.segment<3>(3 * v).dot(down);
+    sag.push_back(deepest);
+    support.push_back(held);
+    for (size_t k = 0; k < nf; ++k) {
+      positions[k].push_back(Vec(state.fingers[k].center));
+      forces[k].push_back(Vec(state.fingers[k].force));
     }
   }
 
   nlohmann::json fingers = nlohmann::json::array();
-  for (size_t k = 0; k < script.fingers.size(); ++k) {
+  for (size_t k = 0; k < nf; ++k) {
     fingers.push_back({{"name", script.fingers[k].name}, {"t", t_samples}, {"position", positions[k]},
-                       {"force", contact ? forces[k] : nlohmann::json(nullptr)}});
+                       {"force", forces[k]}});
   }
-  const double weight = model->total_mass() * 9.81;
+  auto or_null = [](bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json summary = {
-      {"contact_available", contact},
-      {"peak_normal_force_N", contact ? nlohmann::json(peak_normal[0]) : nlohmann::json(nullptr)},
-      {"indentation_stiffness_N_per_m",
-       contact && script.depth > 0 ? nlohmann::json(peak_normal[0] / script.depth) : nlohmann::json(nullptr)},
-      {"final_min_z_m", min_z.empty() ? nlohmann::json(nullptr) : min_z.back()},
-      {"final_pin_reaction_z_N", pin_z.empty() ? nlohmann::json(nullptr) : pin_z.back()},
-      {"weight_N", weight},
+      {"contact_available", true},
+      {"peak_normal_force_N", peak_normal[0]},
+      {"peak_force_N", peak_force[0]},
+      {"indentation_depth_m", or_null(script.depth > 0, script.depth)},
+      {"indentation_stiffness_N_per_m", or_null(script.depth > 0, peak_normal[0] / std::max(script.depth, 1e-12))},
+      {"mean_drag_force_N", or_null(drag_steps > 0, drag_sum / std::max<long>(drag_steps, 1))},
+      {"pinch_grip_N", or_null(nf == 2, kPinchGrip)},
+      {"pinched_steps", or_null(nf == 2, static_cast<double>(pinched_steps))},
+      {"final_sag_m", sag.empty() ? nlohmann::json(nullptr) : sag.back()},
+      {"final_pin_support_N", support.empty() ? nlohmann::json(nullptr) : support.back()},
+      {"weight_N", model->total_mass() * script.gravity.norm()},
       {"steps", steps},
       {"rejected_steps", state.rejected_steps},
       {"not_converged_steps", not_converged}};
   nlohmann::json notes = nlohmann::json::array();
   notes.push_back(std::string("probe '") + ToString(probe) + "' on a 10 x 10 cm swatch, " +
-                  std::to_string(kResolution) + " x " + std::to_string(kResolution) + " vertices, dt = 1 ms");
-  if (!contact) {
-    notes.push_back(
-        "fingertip contact is not implemented in this build's solver (State.fingers is empty): the "
-        "cloth was simulated under gravity and pins only, finger paths are recorded, forces are null");
-  }
+                  std::to_string(kResolution) + " x " + std::to_string(kResolution) +
+                  " vertices, dt = 1 ms, fingertip radius 8 mm, friction 0.3 static / 0.25 kinetic");
+  if (probe == Probe::kPinch) notes.push_back("the pinch squeeze is the script's 1 N, not a measurement");
   return nlohmann::json{{"fabric", {{"id", fabric.id}, {"version", fabric.version}}},
                         {"origin", "headless"},
                         {"probe", ToString(probe)},
@@ -207,7 +205,7 @@ Result<nlohmann::json> RunProbe(const sim::Material& material, Probe probe, cons
                         {"duration_s", state.time},
                         {"material", scene::MaterialToJson(material)},
                         {"fingers", fingers},
-                        {"cloth", {{"t", t_samples}, {"min_z", min_z}, {"pin_reaction_z", pin_z}}},
+                        {"cloth", {{"t", t_samples}, {"sag", sag}, {"pin_support", support}}},
                         {"summary", summary},
                         {"solver", {{"linear_solver", "pcg"}, {"max_iterations_seen", max_iterations}}},
                         {"notes", notes}};

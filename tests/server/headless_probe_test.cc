@@ -18,26 +18,43 @@ JobControl Unlimited() {
   return {std::make_shared<std::atomic<bool>>(false), std::chrono::steady_clock::now() + std::chrono::hours(1)};
 }
 
-TEST(HeadlessProbe, EveryProbeRunsRealStepsAndBalancesTheWeight) {
+TEST(HeadlessProbe, EveryProbeTouchesTheClothWithRealContactForces) {
   for (Probe p : {Probe::kPress, Probe::kStroke, Probe::kPinch}) {
     auto r = RunProbe(TestMaterial(), p, {"f", 3}, Unlimited());
     ASSERT_TRUE(r) << r.error();
     const auto& s = (*r)["summary"];
+    std::cerr << ToString(p) << ": " << s.dump() << "\n";
     EXPECT_EQ((*r)["fabric"]["version"], 3);
+    EXPECT_TRUE(s["contact_available"].get<bool>());
     EXPECT_EQ(s["rejected_steps"], 0) << ToString(p);
-    EXPECT_LT(s["final_min_z_m"].get<double>(), 0.0) << ToString(p);
-    // a swatch pinned on four edges settles within the probe and its pins then carry its
-    // weight (finger forces aside); the pinch swatch hangs from one edge and still swings
-    if (!s["contact_available"].get<bool>() && p != Probe::kPinch) {
-      EXPECT_NEAR(s["final_pin_reaction_z_N"].get<double>(), s["weight_N"].get<double>(),
-                  0.05 * s["weight_N"].get<double>())
-          << ToString(p);
+    EXPECT_GT(s["final_sag_m"].get<double>(), 0.0) << ToString(p);
+    // settled on its pins with the fingers gone, the swatch hangs its weight on them
+    EXPECT_NEAR(s["final_pin_support_N"].get<double>(), s["weight_N"].get<double>(), 0.05 * s["weight_N"].get<double>())
+        << ToString(p);
+    const auto& fingers = (*r)["fingers"];
+    ASSERT_EQ(fingers.size(), p == Probe::kPinch ? 2u : 1u);
+    ASSERT_FALSE(fingers[0]["force"].is_null());
+    EXPECT_EQ(fingers[0]["force"].size(), fingers[0]["t"].size());
+    // the cloth pushes back on a finger that presses into it
+    EXPECT_GT(s["peak_force_N"].get<double>(), 0.0) << ToString(p);
+    if (p == Probe::kStroke) {
+      EXPECT_GT(s["mean_drag_force_N"].get<double>(), 0.0);
     }
-    if (!s["contact_available"].get<bool>()) {
-      EXPECT_TRUE((*r)["fingers"][0]["force"].is_null());
+    if (p == Probe::kPinch) {
+      EXPECT_GT(s["pinched_steps"].get<double>(), 0.0);
     }
-    EXPECT_EQ((*r)["fingers"].size(), p == Probe::kPinch ? 2u : 1u);
   }
+}
+
+TEST(HeadlessProbe, StifferFabricPushesBackHarder) {
+  auto soft_material = TestMaterial();
+  soft_material.stretch.warp /= 10;
+  soft_material.stretch.weft /= 10;
+  auto stiff = RunProbe(TestMaterial(), Probe::kPress, {"f", 1}, Unlimited());
+  auto soft = RunProbe(soft_material, Probe::kPress, {"f", 1}, Unlimited());
+  ASSERT_TRUE(stiff && soft);
+  EXPECT_GT((*stiff)["summary"]["peak_normal_force_N"].get<double>(),
+            (*soft)["summary"]["peak_normal_force_N"].get<double>());
 }
 
 TEST(HeadlessProbe, StiffnessChangesTheSag) {
@@ -47,7 +64,7 @@ TEST(HeadlessProbe, StiffnessChangesTheSag) {
   auto stiff = RunProbe(TestMaterial(), Probe::kPress, {"f", 1}, Unlimited());
   auto soft = RunProbe(soft_material, Probe::kPress, {"f", 1}, Unlimited());
   ASSERT_TRUE(stiff && soft);
-  EXPECT_LT((*soft)["summary"]["final_min_z_m"].get<double>(), (*stiff)["summary"]["final_min_z_m"].get<double>());
+  EXPECT_GT((*soft)["summary"]["final_sag_m"].get<double>(), (*stiff)["summary"]["final_sag_m"].get<double>());
 }
 
 TEST(HeadlessProbe, StopsWhenCancelledOrOutOfTime) {

@@ -286,15 +286,14 @@ TEST_F(ServerTest, HeadlessSessionRunsTheSolverAndStoresAResult) {
   EXPECT_EQ(result["fabric"]["version"], 1);
   const json& summary = result["summary"];
   // at rest on its pins, the swatch hangs its weight on them and sags below its plane
-  EXPECT_NEAR(summary["final_pin_reaction_z_N"].get<double>(), summary["weight_N"].get<double>(),
+  EXPECT_NEAR(summary["final_pin_support_N"].get<double>(), summary["weight_N"].get<double>(),
               0.02 * summary["weight_N"].get<double>());
-  EXPECT_LT(summary["final_min_z_m"].get<double>(), 0.0);
+  EXPECT_GT(summary["final_sag_m"].get<double>(), 0.0);
+  EXPECT_GT(summary["peak_normal_force_N"].get<double>(), 0.0);  // the fingertip met the cloth
   EXPECT_EQ(summary["rejected_steps"], 0);
   ASSERT_EQ(result["fingers"].size(), 1u);
   EXPECT_EQ(result["fingers"][0]["position"].size(), result["cloth"]["t"].size());
-  if (!summary["contact_available"].get<bool>()) {
-    EXPECT_TRUE(result["fingers"][0]["force"].is_null());
-  }
+  EXPECT_EQ(result["fingers"][0]["force"].size(), result["cloth"]["t"].size());
 }
 
 TEST_F(ServerTest, UnknownRoutesAndMethods) {

@@ -4,10 +4,10 @@
 // of a swatch pinned along one edge ("pinch"). The result has the session-result form
 // (schemas/session-result.schema.json) a haptic client uploads.
 //
-// Finger forces come from the solver's fingertip contact (State.fingers[k].force). A build
-// whose solver does not yet fill State.fingers still runs every step (gravity, pins,
-// membrane, bending, damping: the swatch's sag and pin reactions are real), records the finger
-// paths, sets "force": null and contact_available = false, and says so in the notes.
+// Finger forces are the solver's fingertip contact reactions (State.fingers[k].force, the force
+// the cloth exerts on the finger); the pinch squeeze is a stated script parameter (kPinchGrip),
+// as the solver's contact model asks of its caller. A solver build without fingertip contact
+// (no FingerState per scene finger) is refused with an error rather than given made-up forces.
 #pragma once
 
 #include <atomic>
