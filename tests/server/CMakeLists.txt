@@ -12,3 +12,6 @@ fabric_add_test(server_robustness_test SOURCES server_robustness_test.cc
                 LIBS fabric_server_test_support SQLite::SQLite3)
 fabric_add_test(server_units_test SOURCES api_route_test.cc request_target_test.cc static_files_test.cc job_pool_test.cc
                 headless_probe_test.cc auth_test.cc LIBS fabric::server)
+# the HTTP session on Beast's test::stream (a private header of server/)
+fabric_add_test(server_http_session_test SOURCES http_session_test.cc LIBS fabric::server)
+target_include_directories(server_http_session_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
