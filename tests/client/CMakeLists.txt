@@ -18,7 +18,8 @@ fabric_add_test(client_units_test
 fabric_add_test(client_haptic_loop_test SOURCES haptic_loop_test.cc impairment_test.cc LIBS fabric::client)
 target_compile_definitions(client_haptic_loop_test PRIVATE ${client_test_defs})
 
-fabric_add_test(client_no_allocation_test SOURCES no_allocation_test.cc LIBS fabric::client)
+fabric_add_test(client_no_allocation_test SOURCES no_allocation_test.cc ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cc LIBS fabric::client)
+target_include_directories(client_no_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(client_no_allocation_test PRIVATE ${client_test_defs})
 # GCC sees the replaced operator new's malloc paired with the replaced delete's free inside
 # inlined library code and warns (a false positive: both sides are replaced together)

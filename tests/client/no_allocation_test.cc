@@ -3,42 +3,13 @@
 // must not call it once. Its own binary, so the replacement touches no other test.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "allocation_counter.h"
+
 
 #include "fabric/client/haptic_loop.h"
 #include "fake_link.h"
 #include "test_scenes.h"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace fabric::client {
 namespace {
@@ -47,12 +18,11 @@ constexpr std::int64_t kMs = 1'000'000;
 
 TEST(NoAllocation, CountingHookSeesAnAllocation) {
   // the hook works: without this the test below could pass for the wrong reason
-  g_allocations = 0;
-  g_counting = true;
+  fabric::testing::StartCountingAllocations();
   auto* p = new std::vector<int>(100);
-  g_counting = false;
+  const long allocations = fabric::testing::StopCountingAllocations();
   delete p;
-  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_GE(allocations, 1);
 }
 
 TEST(NoAllocation, HapticLoopTickAllocatesNothing) {
@@ -78,8 +48,7 @@ TEST(NoAllocation, HapticLoopTickAllocatesNothing) {
     now += kMs;
   };
   for (int i = 0; i < 200; ++i) period(i);  // warm-up outside the count
-  g_allocations = 0;
-  g_counting = true;
+  fabric::testing::StartCountingAllocations();
   for (int i = 200; i < 3200; ++i) {
     if (i % 1000 > 900) {  // silence: no packets
       loop.Tick(now);
@@ -88,8 +57,8 @@ TEST(NoAllocation, HapticLoopTickAllocatesNothing) {
     }
     period(i);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "allocations in 3000 haptic periods";
+  const long allocations = fabric::testing::StopCountingAllocations();
+  EXPECT_EQ(allocations, 0) << "allocations in 3000 haptic periods";
   EXPECT_GT(loop.stats().watchdog_trips, 0);
   EXPECT_GT(loop.link_counters().duplicate, 0u);
   EXPECT_EQ(loop.stats().ticks, 3200);

@@ -4,3 +4,5 @@ foreach(name mesh membrane bending forces step energy catenary statics elastica 
   fabric_add_test(sim_${name}_test SOURCES ${name}_test.cc LIBS ${sim_test_libs})
   target_include_directories(sim_${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+target_sources(sim_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cc)
+target_include_directories(sim_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

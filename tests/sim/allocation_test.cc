@@ -1,38 +1,12 @@
 // The real-time contract: after MakeState, Step allocates nothing (MuJoCo's rule).
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
+
+#include "fabric/sim/contact.h"
 #include "test_scenes.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace fabric::sim {
 namespace {
@@ -41,24 +15,34 @@ TEST(Allocation, StepAllocatesNothingOverAThousandSteps) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
   testing::PinEdges(spec, {GridEdge::kYPlus, GridEdge::kXMinus});
   spec.material.damping = {0.001, 0.001};
+  // a fingertip pressing in and stroking, so the contact code runs too
+  FingerSpec finger;
+  finger.name = "index";
+  finger.friction_static = finger.friction_kinetic = 0.4;
+  finger.path = {{0.0, {0.1, 0.1, 0.01}}, {0.3, {0.1, 0.1, -0.01}}, {1.0, {0.15, 0.1, -0.01}}};
+  spec.fingers = {finger};
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);
-  g_allocations = 0;
-  g_counting = true;
-  for (int k = 0; k < 1000; ++k) Step(m, s);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  fabric::testing::StartCountingAllocations();
+  long contact_steps = 0;
+  for (int k = 0; k < 1000; ++k) {
+    SetFingersFromPaths(m, s);
+    Step(m, s);
+    contact_steps += s.fingers[0].contacts.empty() ? 0 : 1;
+  }
+  const long allocations = fabric::testing::StopCountingAllocations();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(contact_steps, 100);
   EXPECT_TRUE(s.x.allFinite());
 }
 
 TEST(Allocation, TheCounterSeesAnAllocation) {
   // guards the test above against a hook that counts nothing
-  g_allocations = 0;
-  g_counting = true;
+  fabric::testing::StartCountingAllocations();
   auto* p = new std::vector<int>(100);
-  g_counting = false;
+  const long allocations = fabric::testing::StopCountingAllocations();
   delete p;
-  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_GE(allocations, 1);
 }
 
 }  // namespace
