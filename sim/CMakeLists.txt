@@ -12,10 +12,12 @@ add_library(fabric_sim
   src/state.cc
   src/step.cc
   src/system.cc
-  src/version.cc)
+  src/version.cc
+  src/worker_pair.cc)
 add_library(fabric::sim ALIAS fabric_sim)
 target_include_directories(fabric_sim PUBLIC include ${CMAKE_BINARY_DIR}/generated PRIVATE src)
-target_link_libraries(fabric_sim PUBLIC fabric::common Eigen3::Eigen PRIVATE fabric_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(fabric_sim PUBLIC fabric::common Eigen3::Eigen Threads::Threads PRIVATE fabric_warnings)
 if(FABRIC_WITH_SUITESPARSE)
   target_sources(fabric_sim PRIVATE src/cholmod_solver.cc)
   target_include_directories(fabric_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})

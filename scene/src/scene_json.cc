@@ -97,6 +97,7 @@ Result<sim::SceneSpec> SceneFromJson(const nlohmann::json& j, const std::string&
     if (s.contains("velocity_tolerance")) spec.solver.velocity_tolerance = s["velocity_tolerance"].get<double>();
     if (s.contains("max_iterations")) spec.solver.max_iterations = s["max_iterations"].get<int>();
     if (s.contains("warm_start")) spec.solver.warm_start = s["warm_start"].get<bool>();
+    if (s.contains("threads")) spec.solver.threads = s["threads"].get<int>();
     if (s.contains("linear_solver")) {
       auto type = sim::LinearSolverFromString(s["linear_solver"].get<std::string>());
       if (!type) return Error{"solver.linear_solver: " + type.error()};

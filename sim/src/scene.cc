@@ -31,6 +31,7 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(velocity_tolerance) && velocity_tolerance >= 0.0)) {
     return fail("solver.velocity_tolerance must be a finite non-negative speed (m/s)");
   }
+  if (threads != 1 && threads != 2) return fail("solver.threads must be 1 or 2");
   if (max_iterations < 1 || max_iterations > 100000) {
     return fail("solver.max_iterations must be between 1 and 100000");
   }

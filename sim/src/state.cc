@@ -1,6 +1,7 @@
 #include "fabric/sim/state.h"
 
 #include "cholmod_solver.h"
+#include "worker_pair.h"
 #include "fabric/config.h"
 
 namespace fabric::sim {
@@ -69,6 +70,7 @@ State MakeState(const Model& model) {
     s.friction = Eigen::VectorXd::Zero(n);
     SetFingersFromPaths(model, s);
   }
+  if (model.solver.threads == 2) s.workers = std::make_shared<internal::WorkerPair>();
 #if FABRIC_WITH_SUITESPARSE
   if (model.solver.linear_solver == LinearSolverType::kCholmod) {
     s.cholmod = std::make_shared<CholmodSolver>(model);

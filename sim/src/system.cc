@@ -1,5 +1,7 @@
 #include "system.h"
 
+#include "worker_pair.h"
+
 #include <cmath>
 
 namespace fabric::sim::internal {
@@ -85,6 +87,50 @@ bool BuildBlockJacobi(const Model& model, State& state) noexcept {
   return ok;
 }
 
+namespace {
+
+// S x for one vertex
+inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d& x) noexcept {
+  switch (state.filter[i]) {
+    case FilterKind::kFree: return x;
+    case FilterKind::kOneAxis: return x - state.filter_p[i].dot(x) * state.filter_p[i];
+    case FilterKind::kTwoAxes:
+      return x - state.filter_p[i].dot(x) * state.filter_p[i] - state.filter_q[i].dot(x) * state.filter_q[i];
+    case FilterKind::kFixed: return Eigen::Vector3d::Zero();
+  }
+  return x;
+}
+
+// (A x)_i for one vertex row
+inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  const BlockPattern& p = model.pattern;
+  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
+  for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+    membrane.noalias() += state.stiffness_blocks[k] * x.segment<3>(3 * p.col[k]);
+  }
+  Eigen::Vector3d y = model.mass[i] * x.segment<3>(3 * i) + state.membrane_coeff * membrane;
+  if (model.components.bending) {
+    const ScalarCsr& kb = model.bending;
+    Eigen::Vector3d bend = Eigen::Vector3d::Zero();
+    for (int k = kb.row_start[i]; k < kb.row_start[i + 1]; ++k) bend += kb.value[k] * x.segment<3>(3 * kb.col[k]);
+    y += state.bending_coeff * bend;
+  }
+  return y;
+}
+
+// runs fn(begin, end, part) over the vertices, split in two when the state has a worker
+template <typename Fn>
+void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
+  if (!state.workers) {
+    fn(0, n, 0);
+    return;
+  }
+  auto half = [&](int part) { part == 0 ? fn(0, n / 2, 0) : fn(n / 2, n, 1); };
+  state.workers->Run(half);
+}
+
+}  // namespace
+
 SolveStats SolvePcg(const Model& model, State& state) noexcept {
   const int nv = model.num_vertices;
   Eigen::VectorXd& dv = state.dv;
@@ -92,36 +138,43 @@ SolveStats SolvePcg(const Model& model, State& state) noexcept {
   Eigen::VectorXd& c = state.pcg_c;
   Eigen::VectorXd& q = state.pcg_q;
   Eigen::VectorXd& s = state.pcg_s;
-  auto precondition = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
-    for (int i = 0; i < nv; ++i) out.segment<3>(3 * i).noalias() = state.precond[i] * in.segment<3>(3 * i);
-  };
+  double partial[2];
+  auto sum = [&] { return state.workers ? partial[0] + partial[1] : partial[0]; };
 
   // the tolerance is relative to the residual of a zero guess, S (b - A (I - S) z), as in
   // Baraff & Witkin: a good warm start then needs few iterations instead of having to shrink
   // its own small residual by the same factor
   q = state.z;
   ApplyComplementFilter(state, q);
-  if (q.squaredNorm() > 0.0) {
-    MultiplySystem(model, state, q, s);
-    r = state.rhs - s;
-  } else {
-    r = state.rhs;
-  }
-  ApplyFilter(state, r);
-  precondition(r, c);
-  const double delta0 = r.dot(c);
-
-  // dv = S y0 + (I - S) z: keep the warm start in the free directions, prescribe z elsewhere
+  const bool prescribed = q.squaredNorm() > 0.0;
+  // δ0 = (S b')' P (S b'), b' = b - A (I - S) z;  dv = S y0 + (I - S) z
+  ParallelFor(state, nv, [&](int begin, int end, int part) {
+    double d = 0.0;
+    for (int i = begin; i < end; ++i) {
+      Eigen::Vector3d bi = state.rhs.segment<3>(3 * i);
+      if (prescribed) bi -= SystemRow(model, state, q, i);
+      const Eigen::Vector3d ri = Filtered(state, i, bi);
+      d += ri.dot(state.precond[i] * ri);
+    }
+    partial[part] = d;
+  });
+  const double delta0 = sum();
   ApplyFilter(state, dv);
   dv += q;
 
   // r = S (b - A dv);  c = S P r;  δ = r'c
-  MultiplySystem(model, state, dv, q);
-  r = state.rhs - q;
-  ApplyFilter(state, r);
-  precondition(r, c);
-  ApplyFilter(state, c);
-  double delta = r.dot(c);
+  ParallelFor(state, nv, [&](int begin, int end, int part) {
+    double d = 0.0;
+    for (int i = begin; i < end; ++i) {
+      const Eigen::Vector3d ri = Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i));
+      const Eigen::Vector3d ci = Filtered(state, i, state.precond[i] * ri);
+      r.segment<3>(3 * i) = ri;
+      c.segment<3>(3 * i) = ci;
+      d += ri.dot(ci);
+    }
+    partial[part] = d;
+  });
+  double delta = sum();
 
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
@@ -137,24 +190,46 @@ SolveStats SolvePcg(const Model& model, State& state) noexcept {
   const double stop = std::max(tol2 * delta0, floor);
   int k = 0;
   while (delta > stop && k < model.solver.max_iterations) {
-    MultiplySystem(model, state, c, q);
-    ApplyFilter(state, q);
-    const double cq = c.dot(q);
+    // q = S A c;  c'q
+    ParallelFor(state, nv, [&](int begin, int end, int part) {
+      double d = 0.0;
+      for (int i = begin; i < end; ++i) {
+        const Eigen::Vector3d qi = Filtered(state, i, SystemRow(model, state, c, i));
+        q.segment<3>(3 * i) = qi;
+        d += c.segment<3>(3 * i).dot(qi);
+      }
+      partial[part] = d;
+    });
+    const double cq = sum();
     if (!(cq > 0.0)) {  // loss of positive definiteness (or NaN)
       stats.iterations = k;
       stats.final_residual = std::sqrt(std::max(delta, 0.0));
-      stats.converged = false;
       stats.indefinite = true;
       return stats;
     }
     const double alpha = delta / cq;
-    dv += alpha * c;
-    r -= alpha * q;
-    precondition(r, s);
+    // dv += α c;  r -= α q;  s = P r;  δ = r's
+    ParallelFor(state, nv, [&](int begin, int end, int part) {
+      double d = 0.0;
+      for (int i = begin; i < end; ++i) {
+        dv.segment<3>(3 * i) += alpha * c.segment<3>(3 * i);
+        const Eigen::Vector3d ri = r.segment<3>(3 * i) - alpha * q.segment<3>(3 * i);
+        const Eigen::Vector3d si = state.precond[i] * ri;
+        r.segment<3>(3 * i) = ri;
+        s.segment<3>(3 * i) = si;
+        d += ri.dot(si);
+      }
+      partial[part] = d;
+    });
     const double delta_old = delta;
-    delta = r.dot(s);
-    c = s + (delta / delta_old) * c;
-    ApplyFilter(state, c);
+    delta = sum();
+    const double beta = delta / delta_old;
+    // c = S (s + β c)
+    ParallelFor(state, nv, [&](int begin, int end, int) {
+      for (int i = begin; i < end; ++i) {
+        c.segment<3>(3 * i) = Filtered(state, i, s.segment<3>(3 * i) + beta * c.segment<3>(3 * i));
+      }
+    });
     ++k;
   }
   stats.iterations = k;

@@ -29,6 +29,7 @@ struct SolverOptions {
   double velocity_tolerance = 1e-6;
   int max_iterations = 100;
   bool warm_start = true;  // start PCG from the previous step's velocity change
+  int threads = 1;  // 1, or 2: the PCG's loops split over a persistent second thread
   LinearSolverType linear_solver = LinearSolverType::kPcg;
 
   bool IsValid(std::string* error) const;

@@ -13,6 +13,9 @@
 namespace fabric::sim {
 
 class CholmodSolver;  // reference direct solver, only created when the scene asks for it
+namespace internal {
+class WorkerPair;  // the second thread of a two-thread solve
+}
 
 // Per-vertex constraint filter of Baraff & Witkin (1998): the directions in which the velocity
 // change is prescribed (by z) instead of solved for.
@@ -99,6 +102,9 @@ struct State {
   long rejected_steps = 0;  // indefinite or non-finite solves, state left unchanged
 
   std::shared_ptr<CholmodSolver> cholmod;  // only for LinearSolverType::kCholmod
+  // the PCG's second thread (solver.threads == 2). A copied State shares it: step copies one
+  // at a time.
+  std::shared_ptr<internal::WorkerPair> workers;
 
   State();
   ~State();
