@@ -1,0 +1,22 @@
+# fabric-bench: benchmarks of the solver (scaling, peers, accuracy, stability, trimming).
+# The library holds everything but main() so the tests can check the writers and the harness.
+add_library(fabric_bench_lib
+  csv.cc
+  mode_accuracy.cc
+  mode_peers.cc
+  mode_scaling.cc
+  mode_stability.cc
+  mode_trimming.cc
+  options.cc
+  progress.cc
+  report.cc
+  scenes.cc
+  stability.cc
+  svg_plot.cc
+  timed_run.cc)
+target_include_directories(fabric_bench_lib PUBLIC .)
+# timed_run.cc replays the step's PCG solve through sim's private system.h (sim/src)
+target_include_directories(fabric_bench_lib PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+target_link_libraries(fabric_bench_lib PUBLIC fabric::sim fabric_sim_run PRIVATE fabric_warnings)
+add_executable(fabric-bench main.cc)
+target_link_libraries(fabric-bench PRIVATE fabric_bench_lib fabric_warnings)

@@ -1,0 +1,66 @@
+// fabric-bench: performance, error against run time, stability and scene trimming of the
+// cloth solver, written as CSV, SVG and Markdown (see bench/run_all.sh).
+#include <cstdio>
+#include <cstring>
+
+#include "modes.h"
+#include "report.h"
+
+namespace {
+
+const char* const kUsage =
+    "fabric-bench MODE [options]    benchmarks of the fabrichand cloth solver\n"
+    "\n"
+    "modes:\n"
+    "  scaling     step time against grid size, split into update / PCG / rest (paper fig. 9)\n"
+    "  peers       the hang scene through Bullet, MuJoCo and this solver, side by side\n"
+    "  accuracy    error against wall time per simulated second (catenary, dynamic cloth,\n"
+    "              heavy elastica, fingertip press)\n"
+    "  stability   stiff and extreme cases: stable or not, energy growth, non-finite numbers\n"
+    "  trimming    step time with and without bending, viscosity and fingers\n"
+    "\n"
+    "common options:\n"
+    "  --quick          short smoke configuration\n"
+    "  --full           add the slow configurations (128² peers)\n"
+    "  --out DIR        results folder (default bench-out)\n"
+    "  --steps N        timed steps per configuration (mode default otherwise)\n"
+    "  --threads N      solver threads (only 1 until sim::SolverOptions has a threads option)\n"
+    "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-3)\n"
+    "  --peers-dir DIR  prebuilt peer programs (peers mode)\n"
+    "  --no-progress    no progress bar on stderr\n"
+    "  -h, --help       this text; `fabric-bench MODE --help` for one mode\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace fabric::bench;
+  auto options = ParseOptions(argc, argv);
+  if (!options) {
+    std::fprintf(stderr, "fabric-bench: %s\n", options.error().c_str());
+    return 2;
+  }
+  struct ModeEntry {
+    const char* name;
+    int (*run)(const BenchOptions&, const std::string&);
+    const char* help;
+  };
+  const ModeEntry modes[] = {{"scaling", RunScaling, kScalingHelp},
+                             {"peers", RunPeers, kPeersHelp},
+                             {"accuracy", RunAccuracy, kAccuracyHelp},
+                             {"stability", RunStability, kStabilityHelp},
+                             {"trimming", RunTrimming, kTrimmingHelp}};
+  if (options->mode.empty()) {
+    std::fputs(kUsage, options->help ? stdout : stderr);
+    return options->help ? 0 : 2;
+  }
+  for (const ModeEntry& m : modes) {
+    if (options->mode != m.name) continue;
+    if (options->help) {
+      std::fputs(m.help, stdout);
+      return 0;
+    }
+    return m.run(*options, CommandLine(argc, argv));
+  }
+  std::fprintf(stderr, "fabric-bench: unknown mode %s\n\n%s", options->mode.c_str(), kUsage);
+  return 2;
+}

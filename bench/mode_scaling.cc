@@ -1,0 +1,128 @@
+// scaling: the paper's figure 9 regenerated — step time against vertex count, split into the
+// update (rotations, forces, assembly), the PCG solve and the rest.
+#include <cstdio>
+
+#include "fabric/sim/state.h"
+#include "modes.h"
+#include "progress.h"
+#include "report.h"
+#include "scenes.h"
+#include "timed_run.h"
+
+namespace fabric::bench {
+
+const char* const kScalingHelp =
+    "fabric-bench scaling [--quick] [--full] [--steps N] [--threads 1|2] [--tolerance T] [--out DIR]\n"
+    "  Step time of the figure-8 scene (20 x 20 cm, the paper's cloth with bending and viscosity,\n"
+    "  edges x- and y- pinned, one fingertip in contact, dt 1 ms, PCG tolerance T, default 1e-3)\n"
+    "  for 16², 32², 64² and 128² vertices: median, p99, p99.9 of every step timed alone, and the\n"
+    "  split into update / PCG / rest (medians of a second, instrumented pass).\n"
+    "  --quick: 16² and 32², 300 steps. --steps N: timed steps per size (default 3000, 2000 at 64²,\n"
+    "  1000 at 128²). Writes scaling.csv, scaling_split.svg, scaling_tail.svg, scaling.md.\n";
+
+int RunScaling(const BenchOptions& options, const std::string& command) {
+  std::vector<int> sizes = options.quick ? std::vector<int>{16, 32} : std::vector<int>{16, 32, 64, 128};
+  auto steps_for = [&](int n) -> long {
+    if (options.steps > 0) return options.steps;
+    if (options.quick) return 300;
+    return n <= 32 ? 3000 : n == 64 ? 2000 : 1000;
+  };
+  const long warmup = options.quick ? 50 : 200;
+  long total = 0;
+  for (int n : sizes) total += warmup * 2 + steps_for(n) + std::max(200L, steps_for(n) / 4);
+
+  Report report(options, "scaling", command);
+  CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
+                 "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
+                 "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
+                 "replay_mismatches"});
+  std::vector<std::string> cats;
+  Series update = NamedSeries("update (forces, rotations, assembly)"), pcg = NamedSeries("PCG"), rest = NamedSeries("rest");
+  Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
+  std::string table =
+      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  Progress bar("scaling", total, options.progress);
+  long done = 0;
+  for (int n : sizes) {
+    ClothOptions co;
+    co.n = n;
+    co.tolerance = options.tolerance;
+    sim::SceneSpec spec = PaperCloth(co);
+    if (Status s = ApplyThreads(spec.solver, options.threads); !s) {
+      std::fprintf(stderr, "error: %s\n", s.error().c_str());
+      return 2;
+    }
+    auto model = Build(spec);
+    if (!model) {
+      std::fprintf(stderr, "error: %d²: %s\n", n, model.error().c_str());
+      return 1;
+    }
+    bar.SetLabel(std::to_string(n) + "² step times");
+    const long steps = steps_for(n);
+    sim::State state = sim::MakeState(*model);
+    const StepTimes times = TimeSteps(*model, state, warmup, steps, [&](long k) { bar.Update(done + k); });
+    done += warmup + steps;
+    bar.SetLabel(std::to_string(n) + "² split");
+    sim::State state2 = sim::MakeState(*model);
+    const long split_steps = std::max(200L, steps / 4);
+    const SplitTimes split = TimeSplit(*model, state2, warmup, split_steps, [&](long k) { bar.Update(done + k); });
+    done += warmup + split_steps;
+
+    const TimeStats st = Summarise(times.step_us), it = Summarise(times.iterations);
+    const TimeStats ss = Summarise(split.step_us), su = Summarise(split.update_us), sp = Summarise(split.pcg_us),
+                    sr = Summarise(split.rest_us);
+    std::string comps;
+    for (const std::string& c : model->components.Names()) comps += (comps.empty() ? "" : "+") + c;
+    csv.Row({std::to_string(n), std::to_string(model->num_vertices), std::to_string(options.threads), comps,
+             std::to_string(st.samples), CsvNumber(st.median), CsvNumber(st.p99), CsvNumber(st.p999),
+             CsvNumber(st.mean), CsvNumber(st.max), std::to_string(ss.samples), CsvNumber(ss.median),
+             CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
+             CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
+             std::to_string(split.replay_mismatches)});
+    cats.push_back(std::to_string(n) + "²");
+    update.y.push_back(su.median);
+    pcg.y.push_back(sp.median);
+    rest.y.push_back(sr.median);
+    const double nv = model->num_vertices;
+    med.x.push_back(nv), med.y.push_back(st.median);
+    p99.x.push_back(nv), p99.y.push_back(st.p99);
+    p999.x.push_back(nv), p999.y.push_back(st.p999);
+    table += "| " + std::to_string(n) + "² = " + std::to_string(model->num_vertices) + " | " +
+             std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
+             Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) +
+             " | " + Fixed(it.median, 0) + " |\n";
+  }
+  bar.Finish();
+
+  report.Csv("scaling.csv", csv);
+  BarPlot split_plot;
+  split_plot.title = "Step time split (median per part), figure-8 scene, " + std::to_string(options.threads) +
+                     " thread";
+  split_plot.x_label = "grid (vertices)";
+  split_plot.y_label = "time per step (µs)";
+  split_plot.categories = cats;
+  split_plot.series = {update, pcg, rest};
+  split_plot.stacked = true;
+  report.Svg("scaling_split.svg", RenderBarPlot(split_plot));
+  LinePlot tail;
+  tail.title = "Step time against size, figure-8 scene, dt 1 ms";
+  tail.x_label = "vertices";
+  tail.y_label = "wall time per step (µs)";
+  tail.log_x = tail.log_y = true;
+  tail.series = {med, p99, p999};
+  tail.lines = {{true, 1000.0, "1 ms (1 kHz)"}};
+  report.Svg("scaling_tail.svg", RenderLinePlot(tail));
+
+  report.Text("Figure-8 scene: 20 x 20 cm, the paper's cloth (density 0.2 kg/m², stretch 500/400/40 N/m, "
+              "Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity 2 ms/10 ms), edges x- and y- pinned, one 8 mm "
+              "fingertip pressed 2 mm into the centre from below, dt 1 ms, PCG tolerance " +
+              CsvNumber(options.tolerance) + ", warm start. Threads: " + std::to_string(options.threads) +
+              (SolverHasThreads() ? "." : " (sim::SolverOptions has no threads option yet: single thread only).") +
+              " Each step is timed alone (steady_clock); the split comes from a second pass that times "
+              "ComputeForces and a replay of the step's PCG solve on copies of the state.\n\n" + table +
+              "\n![split](perf/scaling_split.svg)\n![tail](perf/scaling_tail.svg)\n\n");
+  return report.Finish() ? 0 : 1;
+}
+
+}  // namespace fabric::bench

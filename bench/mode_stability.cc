@@ -1,0 +1,284 @@
+// stability: stiff and extreme cases on a small grid, each run for a bounded number of steps
+// through the stability harness (stability.h).
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "fabric/sim/state.h"
+#include "modes.h"
+#include "progress.h"
+#include "report.h"
+#include "scenes.h"
+#include "stability.h"
+
+namespace fabric::bench {
+
+const char* const kStabilityHelp =
+    "fabric-bench stability [--quick] [--steps N] [--tolerance T] [--out DIR]\n"
+    "  A 16² cloth (20 x 20 cm) swept over membrane stiffness 10..1e6 N/m, bending rigidity\n"
+    "  1e-8..1e-3 N·m, density 0.05..0.5 kg/m², dt 0.25..5 ms, fingertip speeds up to 2 m/s, a\n"
+    "  10 N pinch, and badly shaped meshes (sliver columns, near-zero areas, checked first by\n"
+    "  sim::ValidateMesh). Each cell runs N steps (default 500; --quick: a reduced matrix, 60\n"
+    "  steps) and reports stable or not (energy may grow only by the fingers' work, at most 2 %\n"
+    "  of m g L), the largest energy growth, PCG iterations, non-finite numbers in positions,\n"
+    "  velocities and finger forces, and whether the solver flagged them (rejected steps).\n"
+    "  Writes stability.csv, stability_k_dt.svg, stability_b_dt.svg, stability_iterations.svg,\n"
+    "  stability.md. Exit code 3 when a non-finite number escaped an accepted step.\n";
+
+namespace {
+
+struct Cell {
+  std::string group, name;
+  double k = 500, b = 1.5e-5, rho = 0.2, dt = 1e-3, speed = 0, grip = 0;
+  std::string mesh = "grid";
+  sim::SceneSpec spec;
+};
+
+constexpr int kN = 16;
+
+sim::Material StabilityMaterial(double k, double b, double rho) {
+  sim::Material m;
+  m.density = rho;
+  m.stretch = {k, 0.8 * k, 0.08 * k, 0.3};
+  m.bend = sim::BendingRigidity{b, 0.8 * b};
+  m.damping = {0.002, 0.01};
+  return m;
+}
+
+// the figure-8 layout: pinned x- and y-, a fingertip rising slowly into the centre from below
+sim::SceneSpec BaseScene(double k, double b, double rho, double dt, double tol) {
+  ClothOptions co;
+  co.n = kN;
+  co.dt = dt;
+  co.tolerance = tol;
+  sim::SceneSpec spec = PaperCloth(co);
+  spec.material = StabilityMaterial(k, b, rho);
+  spec.fingers[0].path = {{0.0, Eigen::Vector3d(0.1, 0.1, -0.010)}, {0.2, Eigen::Vector3d(0.1, 0.1, -0.005)}};
+  return spec;
+}
+
+// all four edges pinned, a fingertip pressed 4 mm from above, then swept along x at `speed`
+sim::SceneSpec SweepScene(double k, double speed, double dt, double duration, double tol) {
+  sim::SceneSpec spec = PressedCloth(kN, 0.004, dt, tol);
+  spec.material = StabilityMaterial(k, 1.5e-5, 0.2);
+  spec.solver.max_iterations = 100;
+  sim::FingerSpec& f = spec.fingers[0];
+  f.friction_static = f.friction_kinetic = 0.5;
+  const double z = 0.008 - 0.004, x0 = 0.06, x1 = 0.14;
+  f.path = {{0.0, Eigen::Vector3d(x0, 0.1, 0.009)}, {0.02, Eigen::Vector3d(x0, 0.1, z)}};
+  double t = 0.02;
+  bool right = true;
+  while (t < duration && speed > 0) {
+    t += (x1 - x0) / speed;
+    f.path.push_back({t, Eigen::Vector3d(right ? x1 : x0, 0.1, z)});
+    right = !right;
+  }
+  return spec;
+}
+
+// all four edges pinned, the centre pinched between index (above) and thumb (below) with
+// `grip` N, friction 0.5, the pinch then pulled 3 cm along x at `speed`
+sim::SceneSpec PinchScene(double grip, double speed, double dt, double tol) {
+  sim::SceneSpec spec = PressedCloth(kN, 0.0, dt, tol);
+  spec.material = StabilityMaterial(500, 1.5e-5, 0.2);
+  spec.solver.max_iterations = 100;
+  const double r = 0.008, overlap = 0.0005, pull = 0.03;
+  sim::FingerSpec index = spec.fingers[0], thumb = spec.fingers[0];
+  index.name = "index";
+  thumb.name = "thumb";
+  for (sim::FingerSpec* f : {&index, &thumb}) {
+    const double sign = f == &index ? 1.0 : -1.0;
+    f->friction_static = f->friction_kinetic = 0.5;
+    f->grip = grip;
+    const Eigen::Vector3d at(0.1, 0.1, sign * (r - overlap / 2));
+    f->path = {{0.0, at}, {0.05, at}};
+    if (speed > 0) f->path.push_back({0.05 + pull / speed, at + Eigen::Vector3d(pull, 0, 0)});
+  }
+  spec.fingers = {index, thumb};
+  return spec;
+}
+
+// a 16² grid whose column 7 is moved to `gap` m from column 8 (slivers of width `gap`), and
+// with `row_too` row 7 as well (near-zero-area, well-shaped cells where they cross)
+sim::SceneSpec BadMesh(double gap, bool row_too, double tol) {
+  sim::SceneSpec spec = BaseScene(500, 1.5e-5, 0.2, 1e-3, tol);
+  const int c = 7;
+  for (int j = 0; j < kN; ++j) {
+    for (int i = 0; i < kN; ++i) {
+      Eigen::Vector3d& p = spec.mesh.positions[i + kN * j];
+      if (i == c) p.x() = spec.mesh.positions[c + 1 + kN * j].x() - gap;
+      if (row_too && j == c) p.y() = spec.mesh.positions[i + kN * (c + 1)].y() - gap;
+    }
+  }
+  return spec;
+}
+
+std::vector<Cell> Matrix(bool quick, double tol, long steps) {
+  std::vector<Cell> cells;
+  auto add = [&](Cell c) { cells.push_back(std::move(c)); };
+  const std::vector<double> ks = quick ? std::vector<double>{10, 1e3, 1e6} : std::vector<double>{10, 100, 1e3, 1e4, 1e5, 1e6};
+  const std::vector<double> dts = quick ? std::vector<double>{0.25e-3, 5e-3}
+                                        : std::vector<double>{0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3};
+  const std::vector<double> dts3 = quick ? std::vector<double>{1e-3} : std::vector<double>{0.25e-3, 1e-3, 5e-3};
+  for (double dt : dts) {
+    for (double k : ks) add({"stiffness x dt", "", k, 1.5e-5, 0.2, dt, 0, 0, "grid", BaseScene(k, 1.5e-5, 0.2, dt, tol)});
+  }
+  const std::vector<double> bs = quick ? std::vector<double>{1e-8, 1e-3} : std::vector<double>{1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
+  for (double dt : dts3) {
+    for (double b : bs) add({"bending x dt", "", 500, b, 0.2, dt, 0, 0, "grid", BaseScene(500, b, 0.2, dt, tol)});
+  }
+  const std::vector<double> rhos = quick ? std::vector<double>{0.05, 0.5} : std::vector<double>{0.05, 0.1, 0.2, 0.5};
+  for (double dt : dts3) {
+    for (double rho : rhos) add({"density x dt", "", 500, 1.5e-5, rho, dt, 0, 0, "grid", BaseScene(500, 1.5e-5, rho, dt, tol)});
+  }
+  // extreme corners: stiffest, lightest, most rigid and the softest, heaviest, most flexible
+  for (double dt : {0.25e-3, 5e-3}) {
+    Cell hard{"corners", "", 1e6, 1e-3, 0.05, dt, 0, 0, "grid", BaseScene(1e6, 1e-3, 0.05, dt, tol)};
+    Cell soft{"corners", "", 10, 1e-8, 0.5, dt, 0, 0, "grid", BaseScene(10, 1e-8, 0.5, dt, tol)};
+    Cell stiff_light{"corners", "", 1e6, 1e-8, 0.05, dt, 0, 0, "grid", BaseScene(1e6, 1e-8, 0.05, dt, tol)};
+    add(hard), add(soft), add(stiff_light);
+    if (quick) break;
+  }
+  const std::vector<double> speeds = quick ? std::vector<double>{2.0} : std::vector<double>{0.1, 0.5, 1.0, 2.0};
+  for (double dt : quick ? std::vector<double>{1e-3} : std::vector<double>{1e-3, 5e-3}) {
+    for (double v : speeds) {
+      add({"finger speed", "", 500, 1.5e-5, 0.2, dt, v, 0, "grid", SweepScene(500, v, dt, steps * dt, tol)});
+    }
+  }
+  if (!quick) add({"finger speed", "stiff", 1e5, 1.5e-5, 0.2, 1e-3, 2.0, 0, "grid", SweepScene(1e5, 2.0, 1e-3, steps * 1e-3, tol)});
+  for (double v : quick ? std::vector<double>{0.5} : std::vector<double>{0.0, 0.5, 2.0}) {
+    add({"pinch 10 N", "", 500, 1.5e-5, 0.2, 1e-3, v, 10, "grid", PinchScene(10, v, 1e-3, tol)});
+  }
+  if (!quick) add({"pinch 10 N", "dt 5 ms", 500, 1.5e-5, 0.2, 5e-3, 0.5, 10, "grid", PinchScene(10, 0.5, 5e-3, tol)});
+  struct MeshCase {
+    const char* name;
+    double gap;
+    bool row;
+  };
+  const MeshCase meshes[] = {{"sliver column, gap 1e-4 m", 1e-4, false},
+                             {"sliver column, gap 1e-6 m", 1e-6, false},
+                             {"sliver row+column, 1e-6 m cells", 1e-6, true},
+                             {"sliver column, gap 1e-9 m", 1e-9, false},
+                             {"collapsed column (gap 0)", 0.0, false}};
+  for (const MeshCase& m : meshes) {
+    add({"bad mesh", "", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMesh(m.gap, m.row, tol)});
+    if (quick && m.gap < 1e-6) break;
+  }
+  return cells;
+}
+
+std::string Sci(double v) { return CsvNumber(v); }
+
+}  // namespace
+
+int RunStability(const BenchOptions& options, const std::string& command) {
+  const long steps = options.steps > 0 ? options.steps : options.quick ? 60 : 500;
+  std::vector<Cell> cells = Matrix(options.quick, options.tolerance, steps);
+  Report report(options, "stability", command);
+  CsvWriter csv({"group", "membrane_N_per_m", "bending_N_m", "density_kg_m2", "dt_ms", "finger_speed_m_s",
+                 "grip_N", "mesh", "mesh_accepted", "mesh_message", "steps", "sim_time_s", "verdict", "stable",
+                 "finite", "rejected", "indefinite", "nonfinite", "not_converged", "max_energy_growth",
+                 "max_speed_m_s", "pcg_iterations_median", "pcg_iterations_max", "max_finger_force_N"});
+  CellLimits limits;
+  Progress bar("stability", static_cast<long>(cells.size()), options.progress);
+  std::map<std::string, Series> k_dt, b_dt;
+  std::map<double, Series> iters_by_dt;
+  std::map<std::string, int> counts;
+  int escaped = 0;
+  std::string table =
+      "| group | k (N/m) | B (N·m) | ρ (kg/m²) | dt (ms) | finger (m/s) | grip (N) | mesh | verdict | energy growth | "
+      "rejected | not conv. | PCG it. median/max | max speed (m/s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < cells.size(); ++i) {
+    Cell& c = cells[i];
+    bar.SetLabel(c.group + " " + c.mesh);
+    bar.Update(static_cast<long>(i));
+    const Status valid = sim::ValidateMesh(c.spec.mesh);
+    std::vector<std::string> row = {c.group, Sci(c.k), Sci(c.b), Sci(c.rho), Sci(1e3 * c.dt), Sci(c.speed),
+                                    Sci(c.grip), c.mesh, valid ? "yes" : "no", valid ? "" : valid.error()};
+    const std::string head = "| " + c.group + (c.name.empty() ? "" : " (" + c.name + ")") + " | " + Sci(c.k) + " | " +
+                             Sci(c.b) + " | " + Sci(c.rho) + " | " + Sci(1e3 * c.dt) + " | " + Sci(c.speed) + " | " +
+                             Sci(c.grip) + " | " + c.mesh + " | ";
+    auto model = valid ? Build(c.spec) : Result<sim::Model>(Error{valid.error()});
+    if (!model) {
+      row.insert(row.end(), {"0", "0", "mesh rejected"});
+      csv.Row(row);
+      ++counts["mesh rejected"];
+      table += head + "rejected: " + model.error() + " | | | | | |\n";
+      continue;
+    }
+    sim::State state = sim::MakeState(*model);
+    const CellResult r = RunCell(*model, state, steps, limits);
+    const std::string verdict = ToString(r.verdict);
+    ++counts[verdict];
+    if (r.verdict == Verdict::kNonFiniteEscaped) ++escaped;
+    row.insert(row.end(), {std::to_string(r.steps), Sci(r.sim_time), verdict, r.stable() ? "yes" : "no",
+                           r.finite ? "yes" : "no", std::to_string(r.rejected), std::to_string(r.indefinite),
+                           std::to_string(r.nonfinite), std::to_string(r.not_converged), Sci(r.max_energy_growth),
+                           Sci(r.max_speed), Sci(r.median_iterations), Sci(r.max_iterations),
+                           Sci(r.max_finger_force)});
+    csv.Row(row);
+    table += head + (r.stable() ? verdict : "**" + verdict + "**") + " | " + Sci(r.max_energy_growth) + " | " +
+             std::to_string(r.rejected) + " | " + std::to_string(r.not_converged) + " | " +
+             Fixed(r.median_iterations, 0) + "/" + Fixed(r.max_iterations, 0) + " | " + Fixed(r.max_speed, 3) + " |\n";
+    if (c.group == "stiffness x dt" || c.group == "bending x dt") {
+      auto& map = c.group == "stiffness x dt" ? k_dt : b_dt;
+      Series& s = map[verdict];
+      s.name = verdict;
+      s.mark = Mark::kPoints;
+      s.x.push_back(1e3 * c.dt);
+      s.y.push_back(c.group == "stiffness x dt" ? c.k : c.b);
+    }
+    if (c.group == "stiffness x dt") {
+      Series& s = iters_by_dt[c.dt];
+      s.name = "dt " + Sci(1e3 * c.dt) + " ms";
+      s.x.push_back(c.k);
+      s.y.push_back(r.max_iterations);
+    }
+  }
+  bar.Finish();
+  report.Csv("stability.csv", csv);
+  auto map_plot = [&](const std::map<std::string, Series>& m, const std::string& title, const std::string& y) {
+    LinePlot p;
+    p.title = title;
+    p.x_label = "time step dt (ms)";
+    p.y_label = y;
+    p.log_x = p.log_y = true;
+    for (const auto& [name, s] : m) p.series.push_back(s);
+    return RenderLinePlot(p);
+  };
+  report.Svg("stability_k_dt.svg", map_plot(k_dt, "Stability: membrane stiffness x time step (16², " +
+                                                       std::to_string(steps) + " steps per cell)",
+                                            "membrane stiffness warp (N/m)"));
+  report.Svg("stability_b_dt.svg", map_plot(b_dt, "Stability: bending rigidity x time step (16², " +
+                                                       std::to_string(steps) + " steps per cell)",
+                                            "bending rigidity warp (N·m)"));
+  LinePlot it;
+  it.title = "PCG iterations (max per cell) against membrane stiffness";
+  it.x_label = "membrane stiffness warp (N/m)";
+  it.y_label = "PCG iterations, max over the cell's steps";
+  it.log_x = true;
+  for (const auto& [dt, s] : iters_by_dt) it.series.push_back(s);
+  report.Svg("stability_iterations.svg", RenderLinePlot(it));
+
+  std::string summary;
+  for (const auto& [name, n] : counts) summary += "- " + name + ": " + std::to_string(n) + " cells\n";
+  report.Text("16² cloth, 20 x 20 cm, " + std::to_string(steps) + " steps per cell, PCG tolerance " +
+              Sci(options.tolerance) + ", at most 100 iterations (2000 for none). Membrane: warp k, weft 0.8 k, "
+              "shear 0.08 k, Poisson 0.3; bending B, weft 0.8 B; viscosity 2 ms / 10 ms. Base cells: edges x-, y- "
+              "pinned, a fingertip rising 5 mm into the centre from below over 0.2 s. Finger-speed cells: four edges "
+              "pinned, the fingertip pressed 4 mm from above and swept between x = 6 and 14 cm. Pinch cells: index "
+              "above, thumb below, grip 10 N each, friction 0.5, pulled 3 cm along x.\n\n"
+              "A cell is *stable* when positions, velocities and finger forces stay finite, the total energy never "
+              "exceeds its start plus the fingers' work by more than " + Sci(100 * limits.energy_growth) +
+              " % of m g L (L the rest diagonal), no vertex exceeds " + Sci(limits.max_speed) +
+              " m/s, and the solver rejected no step. *recovered*: bounded, but some steps were rejected "
+              "(kIndefinite/kNonFinite) and the solver carried on.\n\n" + summary + "\n" +
+              (escaped > 0 ? "**" + std::to_string(escaped) + " cell(s) let a non-finite number escape.**\n\n"
+                           : "No cell let a non-finite number reach the output.\n\n") +
+              table + "\n![k x dt](perf/stability_k_dt.svg)\n![B x dt](perf/stability_b_dt.svg)\n"
+              "![iterations](perf/stability_iterations.svg)\n\n");
+  if (!report.Finish()) return 1;
+  return escaped > 0 ? 3 : 0;
+}
+
+}  // namespace fabric::bench

@@ -1,0 +1,49 @@
+// Command-line options shared by every fabric-bench mode, and small helpers they all use.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fabric/common/result.h"
+#include "fabric/sim/scene.h"
+
+namespace fabric::bench {
+
+struct BenchOptions {
+  std::string mode;
+  bool quick = false;      // short smoke configuration
+  bool full = false;       // add the largest (slow) configurations
+  bool progress = true;    // progress bar on stderr
+  bool help = false;
+  std::string out = "bench-out";  // results folder (CSV, SVG, a Markdown fragment per mode)
+  int threads = 1;         // solver threads, passed through when SolverOptions has a threads field
+  double tolerance = 1e-3;  // PCG relative tolerance of the timing scenes
+  long steps = 0;          // timed steps per configuration; 0: the mode's default
+  std::string peers_dir;   // prebuilt peer programs (bt_cloth, mj_cloth); empty: build them
+  std::string peers_src = "../shared/peers";  // the peers' sources and build scripts
+};
+
+Result<BenchOptions> ParseOptions(int argc, char** argv);
+
+// Sets the solver's thread count. SolverOptions has no threads field yet: then only 1 is
+// accepted, and a request for more fails with a message (never silently single-threaded).
+Status ApplyThreads(sim::SolverOptions& solver, int threads);
+bool SolverHasThreads();
+
+struct TimeStats {
+  long samples = 0;
+  double median = 0, p99 = 0, p999 = 0, mean = 0, max = 0;  // same unit as the samples
+};
+TimeStats Summarise(const std::vector<double>& samples);
+
+// Creates the folder (and parents). Fails with a message.
+Status MakeDirs(const std::string& path);
+
+// "AMD EPYC ... (2 cores)", from /proc/cpuinfo and the online processor count.
+std::string MachineName();
+
+// Text helpers for the Markdown fragments.
+std::string Fixed(double v, int digits);
+std::string Micros(double us);  // "412 µs" or "3.21 ms"
+
+}  // namespace fabric::bench

@@ -1,0 +1,69 @@
+// The benchmark scenes, built in code so every figure states exactly what it ran.
+#pragma once
+
+#include "fabric/common/result.h"
+#include "fabric/sim/model.h"
+#include "fabric/sim/scene.h"
+
+namespace fabric::bench {
+
+// The paper's cloth (section 5): areal density 0.2 kg/m², stretch warp 500 / weft 400 /
+// shear 40 N/m, Poisson 0.3, bending 1.5e-5 / 1.2e-5 N·m; small viscosity (stretch 2 ms,
+// bend 10 ms, as the figure-8 example scene).
+sim::Material PaperMaterial(bool bending, bool damping);
+
+struct ClothOptions {
+  int n = 32;              // n x n vertices on 20 x 20 cm
+  bool bending = true;
+  bool damping = true;
+  bool finger = true;      // one fingertip (8 mm sphere) pressed 2 mm up into the centre from below
+  double dt = 1e-3;        // s
+  double tolerance = 1e-3;  // PCG, relative
+  int max_iterations = 100;
+};
+
+// The figure-8/figure-9 scene: the paper's cloth pinned along two adjacent edges (x-, y-),
+// gravity -z, optionally a fingertip in contact.
+sim::SceneSpec PaperCloth(const ClothOptions& options);
+
+// The peers' hang scene: 0.20 x 0.20 m, n x n, in the z = 0 plane with gravity along -y and
+// the y+ edge pinned (the peers' vertical sheet with its top edge pinned), 0.2 kg/m², dt 1 ms.
+// The paper's membrane and bending, no viscosity (the peers' springs carry a small damping).
+sim::SceneSpec HangScene(int n, double tolerance);
+
+// The catenary strip: 0.20 x 0.05 m, nx x ny, Poisson 0 (a 1-D cable), no bending, x- and x+
+// edges pinned, gravity -z, stretch viscosity 10 ms so that it settles (viscosity does not
+// change the equilibrium).
+sim::SceneSpec CatenaryStrip(int nx, int ny, double dt, double tolerance);
+
+// The heavy-elastica cantilever: a 41 x 10 mm strip, nx x 3, bending B (weft 0.8 B), clamped
+// by its first two vertex columns, bend viscosity 50 ms so that it settles.
+sim::SceneSpec Cantilever(int nx, double rigidity, double dt, double tolerance);
+
+// A 20 x 20 cm cloth pinned on all four edges with a fingertip pressed `depth` below the
+// plane over 0.1 s and then held (the contact accuracy case).
+sim::SceneSpec PressedCloth(int n, double depth, double dt, double tolerance);
+
+// Fails with the compiler's message.
+Result<sim::Model> Build(const sim::SceneSpec& spec);
+
+// Irvine's elastic catenary: sag (m) and horizontal tension (N) of a cable of unstretched
+// length l0 between supports l0 apart, axial stiffness ea (N), weight per length w (N/m).
+struct Catenary {
+  double horizontal_tension;
+  double sag;
+};
+Catenary Irvine(double l0, double ea, double w);
+
+// The heavy elastica B θ'' = -w (l - s) cos θ, θ(0) = 0, θ'(l) = 0, by shooting with RK4:
+// the tip position relative to the clamp (z < 0 droops), m.
+struct Tip {
+  double x, z;
+};
+Tip HeavyElastica(double rigidity, double weight_per_area, double length);
+
+// Where the discrete clamp acts for a cantilever of nx vertices over `length` (the midpoint
+// of the pinned segment), m.
+double ClampPosition(double length, int nx);
+
+}  // namespace fabric::bench

@@ -1,0 +1,37 @@
+// Timing a scene step by step, and the step split into its parts (update, PCG, rest).
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "fabric/sim/model.h"
+#include "fabric/sim/state.h"
+
+namespace fabric::bench {
+
+struct StepTimes {
+  std::vector<double> step_us;   // wall time of each Step call, µs
+  std::vector<double> iterations;  // PCG iterations per step
+  long not_converged = 0, rejected = 0;
+};
+
+// Steps `warmup` untimed steps, then `steps` timed ones (fingers follow their paths).
+StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, long steps,
+                    const std::function<void(long)>& progress);
+
+// The parts of a step, measured from outside the solver on copies of the state:
+//   update: ComputeForces(kRecompute) (rotations, forces, membrane block assembly) on a copy of
+//           the state before the step;
+//   pcg:    the step's own PCG solve replayed on a copy of the state after the step, from the
+//           same warm start (same system, same filter, same preconditioner: the same
+//           iterations, checked);
+//   rest:   step - update - pcg (contacts, right-hand side, block Jacobi, reactions, update).
+// The copies are made outside the timed regions.
+struct SplitTimes {
+  std::vector<double> step_us, update_us, pcg_us, rest_us;
+  long replay_mismatches = 0;  // replays whose iteration count differed from the step's
+};
+SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, long steps,
+                     const std::function<void(long)>& progress);
+
+}  // namespace fabric::bench
