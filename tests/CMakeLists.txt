@@ -1,3 +1,6 @@
 add_subdirectory(sim)
 add_subdirectory(scene)
 add_subdirectory(tools)
+if(FABRIC_BUILD_TOOLS AND FABRIC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,15 @@
+# fabric-bench: the CSV and SVG writers, the stability harness, and the program itself.
+foreach(name csv svg_plot stability)
+  fabric_add_test(bench_${name}_test SOURCES ${name}_test.cc LIBS fabric_bench_lib)
+  target_include_directories(bench_${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
+# the program: help for every mode, and the quick stability matrix runs and exits 0
+add_test(NAME bench_cli_help COMMAND fabric-bench --help)
+foreach(mode scaling peers accuracy stability trimming)
+  add_test(NAME bench_cli_help_${mode} COMMAND fabric-bench ${mode} --help)
+endforeach()
+add_test(NAME bench_cli_unknown_mode COMMAND fabric-bench no-such-mode)
+set_tests_properties(bench_cli_unknown_mode PROPERTIES WILL_FAIL TRUE)
+add_test(NAME bench_cli_stability_quick
+         COMMAND fabric-bench stability --quick --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/stability-quick)
+set_tests_properties(bench_cli_stability_quick PROPERTIES TIMEOUT 120)
