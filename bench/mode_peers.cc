@@ -25,8 +25,8 @@ const char* const kPeersHelp =
     "    Bullet 3.24 impl-cg (float), Bullet impl-cg (double, N <= 32), MuJoCo 2.2.2 grid/CG\n"
     "  and this solver (the paper's membrane and bending, PCG tolerance 1e-3), each step timed\n"
     "  alone; median, p99, ratio to ours and each solver's sag (drop of the bottom-edge midpoint).\n"
-    "  The peers are built from --peers-src (default ../shared/peers) into OUT/peers-build with\n"
-    "  their build.sh, unless --peers-dir holds prebuilt bt_cloth, bt_cloth_f64, mj_cloth.\n"
+    "  The peers are built from --peers-src (default ../shared/peers) with their build.sh, in\n"
+    "  $TMPDIR/fabric-bench-peers, unless --peers-dir holds prebuilt bt_cloth, bt_cloth_f64, mj_cloth.\n"
     "  Missing packages (apt-get install libbullet-dev libmujoco-dev): those peers are skipped.\n"
     "  Default 1000 timed steps after 100 warm-up steps. Writes peers.csv, peers.svg, peers.md.\n";
 
@@ -111,7 +111,8 @@ int RunPeers(const BenchOptions& options, const std::string& command) {
   std::string dir = options.peers_dir;
   std::string notes;
   if (dir.empty()) {
-    dir = options.out + "/peers-build";
+    // a scratch folder outside the results, so no binary lands in docs/perf
+    dir = (std::filesystem::temp_directory_path() / "fabric-bench-peers").string();
     for (const char* name : {"bullet", "mujoco"}) {
       const std::string why = BuildPeer(options.peers_src, dir, name);
       if (!why.empty()) {

@@ -18,7 +18,7 @@ const char* const kScalingHelp =
     "  for 16², 32², 64² and 128² vertices: median, p99, p99.9 of every step timed alone, and the\n"
     "  split into update / PCG / rest (medians of a second, instrumented pass).\n"
     "  --quick: 16² and 32², 300 steps. --steps N: timed steps per size (default 3000, 2000 at 64²,\n"
-    "  1000 at 128²). Writes scaling.csv, scaling_split.svg, scaling_tail.svg, scaling.md.\n";
+    "  1000 at 128²). Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md.\n";
 
 int RunScaling(const BenchOptions& options, const std::string& command) {
   std::vector<int> sizes = options.quick ? std::vector<int>{16, 32} : std::vector<int>{16, 32, 64, 128};
@@ -113,6 +113,15 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   tail.series = {med, p99, p999};
   tail.lines = {{true, 1000.0, "1 ms (1 kHz)"}};
   report.Svg("scaling_tail.svg", RenderLinePlot(tail));
+  LinePlot parts;
+  parts.title = "Step parts against size (medians), figure-8 scene";
+  parts.x_label = "vertices";
+  parts.y_label = "wall time per step (µs)";
+  parts.log_x = parts.log_y = true;
+  parts.series = {med, update, pcg, rest};
+  parts.series[0].name = "whole step";
+  for (size_t k = 1; k < parts.series.size(); ++k) parts.series[k].x = med.x;
+  report.Svg("scaling_parts.svg", RenderLinePlot(parts));
 
   report.Text("Figure-8 scene: 20 x 20 cm, the paper's cloth (density 0.2 kg/m², stretch 500/400/40 N/m, "
               "Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity 2 ms/10 ms), edges x- and y- pinned, one 8 mm "
@@ -121,7 +130,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               (SolverHasThreads() ? "." : " (sim::SolverOptions has no threads option yet: single thread only).") +
               " Each step is timed alone (steady_clock); the split comes from a second pass that times "
               "ComputeForces and a replay of the step's PCG solve on copies of the state.\n\n" + table +
-              "\n![split](perf/scaling_split.svg)\n![tail](perf/scaling_tail.svg)\n\n");
+              "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n\n");
   return report.Finish() ? 0 : 1;
 }
 

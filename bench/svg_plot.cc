@@ -10,8 +10,8 @@
 namespace fabric::bench {
 namespace {
 
-constexpr double kWidth = 760, kHeight = 470;
-constexpr double kLeft = 80, kRight = 200, kTop = 50, kBottom = 70;
+constexpr double kWidth = 860, kHeight = 470;
+constexpr double kLeft = 80, kRight = 300, kTop = 50, kBottom = 70;
 constexpr double kPlotW = kWidth - kLeft - kRight, kPlotH = kHeight - kTop - kBottom;
 const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                 "#9467bd", "#8c564b", "#e377c2", "#17becf"};
@@ -184,7 +184,8 @@ std::string RenderLinePlot(const LinePlot& plot) {
       const double px = x.Map(l.value, kLeft, kLeft + kPlotW);
       s << "<line class=\"reference\" x1=\"" << Num(px) << "\" y1=\"" << kTop << "\" x2=\"" << Num(px)
         << "\" y2=\"" << kTop + kPlotH << "\" stroke=\"black\" stroke-dasharray=\"6,4\"/>\n"
-        << "<text x=\"" << Num(px + 4) << "\" y=\"" << kTop + 14 << "\">" << XmlEscape(l.label) << "</text>\n";
+        << "<text x=\"" << Num(px - 4) << "\" y=\"" << kTop + 14 << "\" text-anchor=\"end\">" << XmlEscape(l.label)
+        << "</text>\n";
     }
   }
   int row = 0;

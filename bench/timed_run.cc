@@ -77,6 +77,7 @@ SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, lo
     t.update_us.push_back(update);
     t.pcg_us.push_back(pcg);
     t.rest_us.push_back(std::max(0.0, step - update - pcg));
+    t.iterations.push_back(state.last_solve.iterations);
     if (progress && (k & 15) == 0) progress(k + 1);
   }
   return t;

@@ -29,6 +29,7 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
 // The copies are made outside the timed regions.
 struct SplitTimes {
   std::vector<double> step_us, update_us, pcg_us, rest_us;
+  std::vector<double> iterations;  // PCG iterations of each measured step
   long replay_mismatches = 0;  // replays whose iteration count differed from the step's
 };
 SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, long steps,
