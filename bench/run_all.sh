@@ -63,7 +63,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo "- Commit: $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- sim bench || echo ' (with local changes)')"
   echo "- Date: $(date -u '+%Y-%m-%d %H:%M UTC')"
   echo "- Load average at the end of the run: $(cut -d' ' -f1-3 /proc/loadavg) (the machine is shared: tails are noisy)"
-  echo "- Results: [\`perf/\`](perf/) (CSV per mode, SVG per figure)"
+  echo "- Results: [\`perf/\`](perf/) (CSV per mode, SVG per figure); how they are measured: [bench/README.md](../bench/README.md)"
   echo
   for mode in scaling trimming peers accuracy stability; do
     case $mode in
