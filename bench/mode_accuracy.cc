@@ -1,11 +1,11 @@
 // accuracy: error against run time. Four cases, each swept over mesh resolution, time step and
 // PCG tolerance one axis at a time around a base setting:
 //   catenary  the 0.20 x 0.05 m strip against Irvine's elastic catenary (static sag);
-//   dynamic   the figure-8 cloth falling for 0.25 s against a fine-mesh, small-step CHOLMOD run
+//   dynamic   the figure-8 cloth falling for 0.12 s against a fine-mesh, small-step CHOLMOD run
 //             (positions of the 9 x 9 nodes every grid shares);
 //   bending   the heavy-elastica cantilever against its shooting solution (tip position);
-//   contact   a fingertip pressed 10 mm into a cloth pinned on four edges against a fine CHOLMOD
-//             run (the force on the finger, mean over the last 0.1 s).
+//   contact   a fingertip pressed 10 mm into a cloth pinned on four edges against a fine, tightly
+//             converged PCG run (the force on the finger, mean over the last 50 ms).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,12 +30,13 @@ const char* const kAccuracyHelp =
     "  Error against wall time per simulated second for four cases, each swept over mesh\n"
     "  resolution, time step (0.25..5 ms) and PCG tolerance (1e-1..1e-6) one axis at a time:\n"
     "    catenary: 0.20 x 0.05 m strip, Poisson 0, pinned x-/x+, sag after 2 s vs Irvine;\n"
-    "    dynamic:  the figure-8 cloth (no finger) falling 0.25 s, node positions vs a 65² CHOLMOD\n"
-    "              run at dt 0.25 ms;\n"
+    "    dynamic:  the figure-8 cloth (no finger) falling 0.12 s, node positions vs a 49² CHOLMOD\n"
+    "              run at dt 0.5 ms;\n"
     "    bending:  the heavy-elastica cantilever (41 x 10 mm, B 1.5e-5 N·m), tip after 2 s vs\n"
     "              the shooting solution;\n"
     "    contact:  an 8 mm fingertip pressed 10 mm into a cloth pinned on four edges, finger\n"
-    "              force vs an 81² CHOLMOD run at dt 0.5 ms.\n"
+    "              force (mean over the last 50 ms of 0.3 s) vs a 49² PCG run at tolerance 1e-8,\n"
+    "              dt 0.5 ms.\n"
     "  Settings whose median step is under 1 ms with dt <= 1 ms (the 1 kHz budget) are marked.\n"
     "  --quick: shorter runs, fewer settings, coarser references. Writes accuracy.csv,\n"
     "  accuracy_<case>.svg, accuracy.md.\n";
@@ -149,9 +150,11 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
 
   // dynamic cloth against a fine CHOLMOD run
   {
-    const double duration = q ? 0.1 : 0.25;
-    const int ref_n = q ? 33 : 65;
-    const double ref_dt = q ? 0.5e-3 : 0.25e-3;
+    // CHOLMOD factors every step (about 0.1-0.6 s per step at 65² on this machine, netlib BLAS):
+    // the reference is 49², which still shares the 9 x 9 nodes with every tested grid
+    const double duration = q ? 0.05 : 0.12;
+    const int ref_n = q ? 17 : 49;
+    const double ref_dt = 0.5e-3;
     auto reference = std::make_shared<std::vector<Eigen::Vector3d>>();
     // the 9 x 9 nodes shared by every (2^k + 1)² grid
     auto nodes = [](const sim::State& s, int n) {
@@ -176,8 +179,8 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.error_label = "RMS position error of the 9 x 9 shared nodes (mm)";
     c.resolution_label = "vertices per side";
     c.reference = std::to_string(ref_n) + "² CHOLMOD, dt " + Fixed(1e3 * ref_dt, 2) + " ms";
-    c.settings = q ? Sweeps({9, 17}, 17, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
-                   : Sweeps({9, 17, 33, 65}, 33, {0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3,
+    c.settings = q ? Sweeps({9, 17}, 9, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
+                   : Sweeps({9, 17, 33}, 33, {0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3,
                             {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-3);
     c.prepare = [=]() {
       sim::SceneSpec spec = scene(ref_n, ref_dt, 1e-10);
@@ -230,8 +233,10 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
 
   // contact: finger force against a fine CHOLMOD run
   {
-    const double duration = q ? 0.2 : 0.4, depth = 0.010, window = q ? 0.05 : 0.1;
-    const int ref_n = q ? 33 : 81;
+    // the reference is a tightly converged PCG (relative 1e-8): CHOLMOD at this size costs
+    // minutes here (see the dynamic case)
+    const double duration = q ? 0.2 : 0.3, depth = 0.010, window = 0.05;
+    const int ref_n = q ? 25 : 49;
     const double ref_dt = 0.5e-3;
     auto ref_force = std::make_shared<double>(std::nan(""));
     auto mean_force = [=](const sim::Model& model, Outcome* o) {
@@ -251,12 +256,12 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.title = "Fingertip press (10 mm): finger force error against a fine reference";
     c.error_label = "relative error of the finger force";
     c.resolution_label = "vertices per side";
-    c.reference = std::to_string(ref_n) + "² CHOLMOD, dt 0.5 ms";
-    c.settings = q ? Sweeps({17, 33}, 17, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
-                   : Sweeps({17, 33, 49, 65}, 33, {0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3, {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-3);
+    c.reference = std::to_string(ref_n) + "² PCG at relative tolerance 1e-8, dt 0.5 ms";
+    c.settings = q ? Sweeps({17, 25}, 17, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
+                   : Sweeps({17, 25, 33, 41}, 33, {0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3, {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-3);
     c.prepare = [=]() {
-      sim::SceneSpec spec = PressedCloth(ref_n, depth, ref_dt, 1e-10);
-      UseReferenceSolver(spec);
+      sim::SceneSpec spec = PressedCloth(ref_n, depth, ref_dt, 1e-8);
+      spec.solver.max_iterations = 20000;
       auto model = Build(spec);
       if (!model) return;
       Outcome o;
@@ -331,8 +336,13 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     plot.lines = {{false, 1.0, "real time"}};
     plot.highlight_label = "median step < 1 ms, dt <= 1 ms";
     report.Svg("accuracy_" + c.name + ".svg", RenderLinePlot(plot));
+    int base_n = 0;
+    for (const Setting& s : c.settings) {
+      if (s.sweep == "dt") base_n = s.n;
+    }
     md += "### " + c.title + "\n\nReference: " + c.reference + ". Resolution: " + c.resolution_label +
-          ". Base setting of each sweep: the middle resolution, dt 1 ms, tolerance 1e-3.\n\n" + table +
+          ". Base setting of the dt and tolerance sweeps: resolution " + std::to_string(base_n) +
+          ", dt 1 ms, tolerance 1e-3 (the mesh sweep uses dt 1 ms, tolerance 1e-3).\n\n" + table +
           "\n![" + c.name + "](perf/accuracy_" + c.name + ".svg)\n\n";
   }
   bar.Finish();

@@ -17,11 +17,12 @@ const char* const kStabilityHelp =
     "fabric-bench stability [--quick] [--steps N] [--tolerance T] [--out DIR]\n"
     "  A 16² cloth (20 x 20 cm) swept over membrane stiffness 10..1e6 N/m, bending rigidity\n"
     "  1e-8..1e-3 N·m, density 0.05..0.5 kg/m², dt 0.25..5 ms, fingertip speeds up to 2 m/s, a\n"
-    "  10 N pinch, and badly shaped meshes (sliver columns, near-zero areas, checked first by\n"
-    "  sim::ValidateMesh). Each cell runs N steps (default 500; --quick: a reduced matrix, 60\n"
-    "  steps) and reports stable or not (energy may grow only by the fingers' work, at most 2 %\n"
-    "  of m g L), the largest energy growth, PCG iterations, non-finite numbers in positions,\n"
-    "  velocities and finger forces, and whether the solver flagged them (rejected steps).\n"
+    "  10 N pinch, and badly shaped meshes (sliver columns, near-zero areas, written as OBJ text,\n"
+    "  read by sim::ParseObj and checked by sim::ValidateMesh). Each cell runs N steps (default\n"
+    "  500; --quick: a reduced matrix, 60 steps) and reports stable or not (energy may grow only\n"
+    "  by the fingers' work, at most 2 % of m g L), the largest energy growth, PCG iterations,\n"
+    "  non-finite numbers in positions, velocities and finger forces, and whether the solver\n"
+    "  flagged them (rejected steps).\n"
     "  Writes stability.csv, stability_k_dt.svg, stability_b_dt.svg, stability_iterations.svg,\n"
     "  stability.md. Exit code 3 when a non-finite number escaped an accepted step.\n";
 
@@ -99,17 +100,31 @@ sim::SceneSpec PinchScene(double grip, double speed, double dt, double tol) {
 }
 
 // a 16² grid whose column 7 is moved to `gap` m from column 8 (slivers of width `gap`), and
-// with `row_too` row 7 as well (near-zero-area, well-shaped cells where they cross)
-sim::SceneSpec BadMesh(double gap, bool row_too, double tol) {
+// with `row_too` row 7 as well (near-zero-area, well-shaped cells where they cross), written as
+// OBJ text and read back with sim::ParseObj, as a mesh file from a designer would be
+sim::SceneSpec BadMesh(double gap, bool row_too, double tol, int max_iterations) {
   sim::SceneSpec spec = BaseScene(500, 1.5e-5, 0.2, 1e-3, tol);
+  spec.solver.max_iterations = max_iterations;
   const int c = 7;
+  std::vector<Eigen::Vector3d> p = spec.mesh.positions;
   for (int j = 0; j < kN; ++j) {
     for (int i = 0; i < kN; ++i) {
-      Eigen::Vector3d& p = spec.mesh.positions[i + kN * j];
-      if (i == c) p.x() = spec.mesh.positions[c + 1 + kN * j].x() - gap;
-      if (row_too && j == c) p.y() = spec.mesh.positions[i + kN * (c + 1)].y() - gap;
+      if (i == c) p[i + kN * j].x() = spec.mesh.positions[c + 1 + kN * j].x() - gap;
+      if (row_too && j == c) p[i + kN * j].y() = spec.mesh.positions[i + kN * (c + 1)].y() - gap;
     }
   }
+  std::string obj = "# fabric-bench bad mesh\n";
+  char line[128];
+  for (const Eigen::Vector3d& v : p) {
+    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
+    obj += line;
+  }
+  for (const auto& t : spec.mesh.triangles) {
+    std::snprintf(line, sizeof line, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    obj += line;
+  }
+  auto mesh = sim::ParseObj(obj, spec.mesh.warp);
+  if (mesh) spec.mesh = std::move(mesh.value());  // same vertex order: the pins still apply
   return spec;
 }
 
@@ -161,8 +176,15 @@ std::vector<Cell> Matrix(bool quick, double tol, long steps) {
                              {"sliver column, gap 1e-9 m", 1e-9, false},
                              {"collapsed column (gap 0)", 0.0, false}};
   for (const MeshCase& m : meshes) {
-    add({"bad mesh", "", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMesh(m.gap, m.row, tol)});
+    add({"bad mesh", "", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMesh(m.gap, m.row, tol, 100)});
     if (quick && m.gap < 1e-6) break;
+  }
+  // the same accepted meshes with the PCG converged (2000 iterations): is it the mesh or the cap?
+  if (!quick) {
+    for (const MeshCase& m : meshes) {
+      if (m.gap < 1e-6) continue;
+      add({"bad mesh", "PCG cap 2000", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMesh(m.gap, m.row, tol, 2000)});
+    }
   }
   return cells;
 }
@@ -177,7 +199,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   Report report(options, "stability", command);
   CsvWriter csv({"group", "membrane_N_per_m", "bending_N_m", "density_kg_m2", "dt_ms", "finger_speed_m_s",
                  "grip_N", "mesh", "mesh_accepted", "mesh_message", "steps", "sim_time_s", "verdict", "stable",
-                 "finite", "rejected", "indefinite", "nonfinite", "not_converged", "max_energy_growth",
+                 "finite", "rejected", "state_rejected_steps", "indefinite", "nonfinite", "not_converged", "max_energy_growth",
                  "max_speed_m_s", "pcg_iterations_median", "pcg_iterations_max", "max_finger_force_N"});
   CellLimits limits;
   Progress bar("stability", static_cast<long>(cells.size()), options.progress);
@@ -200,7 +222,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
                              Sci(c.grip) + " | " + c.mesh + " | ";
     auto model = valid ? Build(c.spec) : Result<sim::Model>(Error{valid.error()});
     if (!model) {
-      row.insert(row.end(), {"0", "0", "mesh rejected"});
+      row.insert(row.end(), {"0", "0", "mesh rejected", "no"});
       csv.Row(row);
       ++counts["mesh rejected"];
       table += head + "rejected: " + model.error() + " | | | | | |\n";
@@ -212,7 +234,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
     ++counts[verdict];
     if (r.verdict == Verdict::kNonFiniteEscaped) ++escaped;
     row.insert(row.end(), {std::to_string(r.steps), Sci(r.sim_time), verdict, r.stable() ? "yes" : "no",
-                           r.finite ? "yes" : "no", std::to_string(r.rejected), std::to_string(r.indefinite),
+                           r.finite ? "yes" : "no", std::to_string(r.rejected), std::to_string(state.rejected_steps),
+                           std::to_string(r.indefinite),
                            std::to_string(r.nonfinite), std::to_string(r.not_converged), Sci(r.max_energy_growth),
                            Sci(r.max_speed), Sci(r.median_iterations), Sci(r.max_iterations),
                            Sci(r.max_finger_force)});
