@@ -25,7 +25,7 @@ const char* const kUsage =
     "  --out DIR        results folder (default bench-out)\n"
     "  --steps N        timed steps per configuration (mode default otherwise)\n"
     "  --threads N      solver threads (only 1 until sim::SolverOptions has a threads option)\n"
-    "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-3)\n"
+    "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-4)\n"
     "  --peers-dir DIR  prebuilt peer programs (peers mode)\n"
     "  --no-progress    no progress bar on stderr\n"
     "  -h, --help       this text; `fabric-bench MODE --help` for one mode\n";

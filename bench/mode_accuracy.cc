@@ -131,9 +131,9 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.error_label = "relative sag error";
     c.resolution_label = "vertices along the span";
     c.reference = "Irvine's elastic catenary, sag " + Fixed(1e3 * exact.sag, 4) + " mm";
-    c.settings = q ? Sweeps({11, 21}, 21, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
+    c.settings = q ? Sweeps({11, 21}, 21, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-4)
                    : Sweeps({11, 21, 41, 81}, 41, {0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3,
-                            {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-3);
+                            {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-4);
     c.run = [=](const Setting& s) {
       const int nx = s.n, ny = (nx - 1) / 4 + 1;
       auto model = Build(CatenaryStrip(nx, ny, s.dt, s.tol));
@@ -179,9 +179,9 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.error_label = "RMS position error of the 9 x 9 shared nodes (mm)";
     c.resolution_label = "vertices per side";
     c.reference = std::to_string(ref_n) + "² CHOLMOD, dt " + Fixed(1e3 * ref_dt, 2) + " ms";
-    c.settings = q ? Sweeps({9, 17}, 9, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
+    c.settings = q ? Sweeps({9, 17}, 9, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-4)
                    : Sweeps({9, 17, 33}, 33, {0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3,
-                            {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-3);
+                            {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-4);
     c.prepare = [=]() {
       sim::SceneSpec spec = scene(ref_n, ref_dt, 1e-10);
       UseReferenceSolver(spec);
@@ -214,9 +214,9 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.error_label = "tip position error / free length";
     c.resolution_label = "vertices along the strip";
     c.reference = "heavy elastica B θ'' = -w (l - s) cos θ (RK4 shooting), B = 1.5e-5 N·m";
-    c.settings = q ? Sweeps({11, 21}, 21, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
+    c.settings = q ? Sweeps({11, 21}, 21, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-4)
                    : Sweeps({11, 21, 41}, 21, {0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3, {1e-1, 1e-2, 1e-3, 1e-4, 1e-6},
-                            1e-3);
+                            1e-4);
     c.run = [=](const Setting& s) {
       auto model = Build(Cantilever(s.n, b, s.dt, s.tol));
       if (!model) return Outcome{};
@@ -257,8 +257,8 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.error_label = "relative error of the finger force";
     c.resolution_label = "vertices per side";
     c.reference = std::to_string(ref_n) + "² PCG at relative tolerance 1e-8, dt 0.5 ms";
-    c.settings = q ? Sweeps({17, 25}, 17, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-3)
-                   : Sweeps({17, 25, 33, 41}, 33, {0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3, {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-3);
+    c.settings = q ? Sweeps({17, 25}, 17, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-4)
+                   : Sweeps({17, 25, 33, 41}, 33, {0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3, {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-4);
     c.prepare = [=]() {
       sim::SceneSpec spec = PressedCloth(ref_n, depth, ref_dt, 1e-8);
       spec.solver.max_iterations = 20000;
@@ -320,6 +320,9 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       ser.x.push_back(per_sim);
       ser.y.push_back(o.error);
       ser.highlight.push_back(budget);
+      ser.labels.push_back(s.sweep == "mesh" ? std::to_string(s.n)
+                           : s.sweep == "dt" ? CsvNumber(1e3 * s.dt) + " ms"
+                                             : CsvNumber(s.tol));
       table += "| " + s.sweep + " | " + std::to_string(s.n) + " | " + CsvNumber(1e3 * s.dt) + " | " +
                CsvNumber(s.tol) + " | " + CsvNumber(o.error) + " | " + Fixed(per_sim, 3) + " s | " +
                Micros(o.step_median_us) + " | " + Fixed(o.iterations_mean, 1) + " | " + (budget ? "yes" : "no") +
@@ -342,7 +345,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     }
     md += "### " + c.title + "\n\nReference: " + c.reference + ". Resolution: " + c.resolution_label +
           ". Base setting of the dt and tolerance sweeps: resolution " + std::to_string(base_n) +
-          ", dt 1 ms, tolerance 1e-3 (the mesh sweep uses dt 1 ms, tolerance 1e-3).\n\n" + table +
+          ", dt 1 ms, tolerance 1e-4 (the mesh sweep uses dt 1 ms, tolerance 1e-4).\n\n" + table +
           "\n![" + c.name + "](perf/accuracy_" + c.name + ".svg)\n\n";
   }
   bar.Finish();

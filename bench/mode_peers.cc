@@ -19,12 +19,14 @@
 namespace fabric::bench {
 
 const char* const kPeersHelp =
-    "fabric-bench peers [--quick] [--full] [--steps N] [--peers-dir DIR] [--peers-src DIR] [--out DIR]\n"
+    "fabric-bench peers [--quick] [--full] [--steps N] [--tolerance T] [--peers-dir DIR]\n"
+    "                   [--peers-src DIR] [--out DIR]\n"
     "  The hang scene (0.20 x 0.20 m, N x N, top edge pinned, 0.2 kg/m², gravity 9.81, dt 1 ms) at\n"
     "  N = 16, 32, 64 (--full: also 128; --quick: 16 and 32 with 100 steps) through\n"
     "    Bullet 3.24 impl-cg (float), Bullet impl-cg (double, N <= 32), MuJoCo 2.2.2 grid/CG\n"
-    "  and this solver (the paper's membrane and bending, PCG tolerance 1e-3), each step timed\n"
-    "  alone; median, p99, ratio to ours and each solver's sag (drop of the bottom-edge midpoint).\n"
+    "  and this solver (the paper's membrane and bending, PCG tolerance T, default 1e-4), each\n"
+    "  step timed alone; median, p99, ratio to ours and each solver's sag (drop of the\n"
+    "  bottom-edge midpoint).\n"
     "  The peers are built from --peers-src (default ../shared/peers) with their build.sh, in\n"
     "  $TMPDIR/fabric-bench-peers, unless --peers-dir holds prebuilt bt_cloth, bt_cloth_f64, mj_cloth.\n"
     "  Missing packages (apt-get install libbullet-dev libmujoco-dev): those peers are skipped.\n"
@@ -138,7 +140,7 @@ int RunPeers(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"solver", "N", "vertices", "ran", "timed_steps", "median_us", "p99_us", "sag_mm", "finite",
                  "ratio_to_fabrichand", "note"});
   std::vector<Series> lines(peers.size() + 1);
-  lines[0] = NamedSeries("fabrichand (PCG 1e-3)");
+  lines[0] = NamedSeries("fabrichand (PCG " + CsvNumber(options.tolerance) + ")");
   for (size_t p = 0; p < peers.size(); ++p) lines[p + 1] = NamedSeries(peers[p].label);
   std::string table = "| N | solver | median | p99 | ratio (peer / ours) | sag (mm) | finite |\n|---|---|---|---|---|---|---|\n";
   Progress bar("peers", static_cast<long>(sizes.size() * (peers.size() + 1)), options.progress);
@@ -147,7 +149,7 @@ int RunPeers(const BenchOptions& options, const std::string& command) {
     // ours
     bar.SetLabel("fabrichand " + std::to_string(n) + "²");
     bar.Update(done++);
-    auto model = Build(HangScene(n, 1e-3));
+    auto model = Build(HangScene(n, options.tolerance));
     if (!model) {
       std::fprintf(stderr, "error: %s\n", model.error().c_str());
       return 1;
@@ -205,7 +207,7 @@ int RunPeers(const BenchOptions& options, const std::string& command) {
               "starting flat; " + std::to_string(steps) + " timed steps after " + std::to_string(warmup) +
               " warm-up steps, each timed alone, one process at a time, single thread. Ours: the sheet in z = 0, "
               "gravity -y, the y+ edge pinned; the paper's membrane (weft 400 N/m along the hanging direction) and "
-              "bending, no viscosity, PCG tolerance 1e-3. The solvers' stiffness models differ (Bullet: mass-spring "
+              "bending, no viscosity, PCG tolerance " + CsvNumber(options.tolerance) + ". The solvers' stiffness models differ (Bullet: mass-spring "
               "links of 100 N/m plus bending links; MuJoCo: soft tendon constraints), so the sag is stated beside "
               "each time: it is the drop of the bottom-edge midpoint at the end of the run (a membrane of "
               "Eh = 400 N/m sags about ρ g L² / (2 Eh) = " + Fixed(1e3 * sag_membrane, 3) + " mm).\n\n" +

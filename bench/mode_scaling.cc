@@ -13,21 +13,22 @@ namespace fabric::bench {
 
 const char* const kScalingHelp =
     "fabric-bench scaling [--quick] [--full] [--steps N] [--threads 1|2] [--tolerance T] [--out DIR]\n"
-    "  Step time of the figure-8 scene (20 x 20 cm, the paper's cloth with bending and viscosity,\n"
-    "  edges x- and y- pinned, one fingertip in contact, dt 1 ms, PCG tolerance T, default 1e-3)\n"
-    "  for 16², 32², 64² and 128² vertices: median, p99, p99.9 of every step timed alone, and the\n"
-    "  split into update / PCG / rest (medians of a second, instrumented pass).\n"
-    "  --quick: 16² and 32², 300 steps. --steps N: timed steps per size (default 3000, 2000 at 64²,\n"
-    "  1000 at 128²). Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md.\n";
+    "  Step time of the figure-8 scene (examples/figure8-press.json at 16², 32², 64², 128²: the\n"
+    "  paper's cloth with bending and viscosity, edges x- and y- pinned, dt 1 ms, PCG tolerance T,\n"
+    "  default 1e-4) while its fingertip presses and strokes (t = 0.5 s to 2 s): median, p99,\n"
+    "  p99.9 of every step timed alone, and the split into update / PCG / rest (medians of a\n"
+    "  second, instrumented pass). --quick: 16² and 32², 300 steps. --steps N: timed steps per\n"
+    "  size (default 1500, 1000 at 128²), after 500 untimed steps. Writes scaling.csv,\n"
+    "  scaling_{split,parts,tail}.svg, scaling.md.\n";
 
 int RunScaling(const BenchOptions& options, const std::string& command) {
   std::vector<int> sizes = options.quick ? std::vector<int>{16, 32} : std::vector<int>{16, 32, 64, 128};
   auto steps_for = [&](int n) -> long {
     if (options.steps > 0) return options.steps;
     if (options.quick) return 300;
-    return n <= 32 ? 3000 : n == 64 ? 2000 : 1000;
+    return n <= 64 ? 1500 : 1000;
   };
-  const long warmup = options.quick ? 50 : 200;
+  const long warmup = 500;  // the fingertip reaches the cloth at about 0.45 s
   long total = 0;
   for (int n : sizes) total += warmup * 2 + steps_for(n) + std::max(200L, steps_for(n) / 4);
 
@@ -40,8 +41,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   Series update = NamedSeries("update (forces, rotations, assembly)"), pcg = NamedSeries("PCG"), rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
   std::string table =
-      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) |\n"
-      "|---|---|---|---|---|---|---|---|---|\n";
+      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) | steps at the "
+      "iteration cap |\n|---|---|---|---|---|---|---|---|---|---|\n";
   Progress bar("scaling", total, options.progress);
   long done = 0;
   for (int n : sizes) {
@@ -91,7 +92,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     table += "| " + std::to_string(n) + "² = " + std::to_string(model->num_vertices) + " | " +
              std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
              Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) +
-             " | " + Fixed(it.median, 0) + " |\n";
+             " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " |\n";
   }
   bar.Finish();
 
@@ -123,10 +124,11 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   for (size_t k = 1; k < parts.series.size(); ++k) parts.series[k].x = med.x;
   report.Svg("scaling_parts.svg", RenderLinePlot(parts));
 
-  report.Text("Figure-8 scene: 20 x 20 cm, the paper's cloth (density 0.2 kg/m², stretch 500/400/40 N/m, "
-              "Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity 2 ms/10 ms), edges x- and y- pinned, one 8 mm "
-              "fingertip pressed 2 mm into the centre from below, dt 1 ms, PCG tolerance " +
-              CsvNumber(options.tolerance) + ", warm start. Threads: " + std::to_string(options.threads) +
+  report.Text("Figure-8 scene (examples/figure8-press.json, any resolution): 20 x 20 cm, the paper's cloth "
+              "(density 0.2 kg/m², stretch 500/400/40 N/m, Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity "
+              "2 ms/2 ms), edges x- and y- pinned, an 8 mm fingertip pressing 1 cm below the plane and stroking "
+              "along the warp; steps timed from t = " + Fixed(warmup * 1e-3, 1) + " s (in contact), dt 1 ms, "
+              "PCG tolerance " + CsvNumber(options.tolerance) + ", at most 100 iterations, warm start. Threads: " + std::to_string(options.threads) +
               (SolverHasThreads() ? "." : " (sim::SolverOptions has no threads option yet: single thread only).") +
               " Each step is timed alone (steady_clock); the split comes from a second pass that times "
               "ComputeForces and a replay of the step's PCG solve on copies of the state.\n\n" + table +

@@ -24,7 +24,7 @@ int RunTrimming(const BenchOptions& options, const std::string& command) {
   const std::vector<int> sizes = options.quick ? std::vector<int>{32} : std::vector<int>{32, 64};
   const long steps = options.steps > 0 ? options.steps : options.quick ? 200 : 1000;
   const long split_steps = std::max(100L, steps / 4);
-  const long warmup = options.quick ? 20 : 200;
+  const long warmup = 500;  // into the fingertip's contact phase (see scaling)
   struct Variant {
     bool bending, damping, finger;
   };

@@ -34,7 +34,7 @@ sim::Material PaperMaterial(bool bending, bool damping) {
   m.density = 0.2;
   m.stretch = {500.0, 400.0, 40.0, 0.3};
   if (bending) m.bend = sim::BendingRigidity{1.5e-5, 1.2e-5};
-  if (damping) m.damping = {0.002, bending ? 0.01 : 0.0};
+  if (damping) m.damping = {0.002, bending ? 0.002 : 0.0};
   return m;
 }
 
@@ -47,8 +47,12 @@ sim::SceneSpec PaperCloth(const ClothOptions& o) {
     sim::FingerSpec f;
     f.name = "index";
     f.radius = 0.008;
-    f.friction_static = f.friction_kinetic = 0.5;
-    f.path = {{0.0, Eigen::Vector3d(0.1, 0.1, -0.008 + 0.002)}};
+    f.friction_static = 0.4;
+    f.friction_kinetic = 0.3;
+    f.path = {{0.0, Eigen::Vector3d(0.06, 0.06, 0.02)},
+              {0.5, Eigen::Vector3d(0.06, 0.06, -0.01)},
+              {1.5, Eigen::Vector3d(0.14, 0.06, -0.01)},
+              {2.0, Eigen::Vector3d(0.14, 0.06, 0.02)}};
     spec.fingers = {f};
   }
   return spec;

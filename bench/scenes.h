@@ -8,22 +8,24 @@
 namespace fabric::bench {
 
 // The paper's cloth (section 5): areal density 0.2 kg/m², stretch warp 500 / weft 400 /
-// shear 40 N/m, Poisson 0.3, bending 1.5e-5 / 1.2e-5 N·m; small viscosity (stretch 2 ms,
-// bend 10 ms, as the figure-8 example scene).
+// shear 40 N/m, Poisson 0.3, bending 1.5e-5 / 1.2e-5 N·m; small viscosity (stretch and bend
+// 2 ms, as examples/figure8-press.json).
 sim::Material PaperMaterial(bool bending, bool damping);
 
 struct ClothOptions {
   int n = 32;              // n x n vertices on 20 x 20 cm
   bool bending = true;
   bool damping = true;
-  bool finger = true;      // one fingertip (8 mm sphere) pressed 2 mm up into the centre from below
+  bool finger = true;      // the figure-8 fingertip: presses from 0.0 to 0.5 s, strokes to 1.5 s, lifts by 2 s
   double dt = 1e-3;        // s
-  double tolerance = 1e-3;  // PCG, relative
+  double tolerance = 1e-4;  // PCG, relative (as examples/figure8-press.json)
   int max_iterations = 100;
 };
 
-// The figure-8/figure-9 scene: the paper's cloth pinned along two adjacent edges (x-, y-),
-// gravity -z, optionally a fingertip in contact.
+// The figure-8/figure-9 scene of examples/figure8-press.json at any resolution: the paper's
+// cloth pinned along two adjacent edges (x-, y-), gravity -z, optionally the fingertip (8 mm,
+// friction 0.4/0.3) that presses 1 cm below the plane at (6, 6) cm by 0.5 s, strokes along the
+// warp to (14, 6) cm by 1.5 s and lifts off by 2 s.
 sim::SceneSpec PaperCloth(const ClothOptions& options);
 
 // The peers' hang scene: 0.20 x 0.20 m, n x n, in the z = 0 plane with gravity along -y and

@@ -202,6 +202,10 @@ std::string RenderLinePlot(const LinePlot& plot) {
       if (ser.mark != Mark::kLine) {
         s << "<circle cx=\"" << Num(px) << "\" cy=\"" << Num(py) << "\" r=\"3.5\"/>\n";
       }
+      if (i < ser.labels.size() && !ser.labels[i].empty()) {
+        s << "<text class=\"label\" x=\"" << Num(px + 6) << "\" y=\"" << Num(py - 6)
+          << "\" font-size=\"10\" stroke=\"none\">" << XmlEscape(ser.labels[i]) << "</text>\n";
+      }
       if (i < ser.highlight.size() && ser.highlight[i]) {
         any_highlight = true;
         s << "<circle class=\"highlight\" cx=\"" << Num(px) << "\" cy=\"" << Num(py)

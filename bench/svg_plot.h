@@ -18,6 +18,8 @@ struct Series {
   Mark mark = Mark::kLinePoints;
   // optional, one per point: drawn as a ring around the marker (e.g. "fits the 1 kHz budget")
   std::vector<bool> highlight;
+  // optional, one per point: a small label beside the marker (e.g. the setting it ran with)
+  std::vector<std::string> labels;
 };
 
 inline Series NamedSeries(std::string name, Mark mark = Mark::kLinePoints) {

@@ -36,6 +36,7 @@ LinePlot ThreeSeries() {
       s.y.push_back(std::pow(10.0, i + k));
     }
     s.highlight = {true, false, false, true};
+    s.labels = {"a", "", "c<", "d"};
     p.series.push_back(s);
   }
   p.lines = {{true, 1000.0, "1 ms"}};
@@ -53,6 +54,8 @@ TEST(SvgPlot, LinePlotIsWellFormedWithOneGroupPerSeries) {
   EXPECT_EQ(CountOccurrences(svg, "class=\"reference\""), 1);
   EXPECT_NE(svg.find("series 2 &lt;&amp;&gt;"), std::string::npos);  // names are escaped
   EXPECT_NE(svg.find("time (µs)"), std::string::npos);                // axis labels are written
+  EXPECT_EQ(CountOccurrences(svg, "class=\"label\""), 3 * 3);          // empty point labels are left out
+  EXPECT_NE(svg.find(">c&lt;</text>"), std::string::npos);
 }
 
 TEST(SvgPlot, LogAxesSkipPointsTheyCannotShow) {
