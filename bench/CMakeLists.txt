@@ -2,11 +2,13 @@
 # The library holds everything but main() so the tests can check the writers and the harness.
 add_library(fabric_bench_lib
   csv.cc
+  heap_usage.cc
   mode_accuracy.cc
   mode_peers.cc
   mode_scaling.cc
   mode_stability.cc
   mode_trimming.cc
+  mode_work.cc
   options.cc
   progress.cc
   report.cc

@@ -18,12 +18,14 @@ const char* const kUsage =
     "              heavy elastica, fingertip press)\n"
     "  stability   stiff and extreme cases: stable or not, energy growth, non-finite numbers\n"
     "  trimming    step time with and without bending, viscosity and fingers\n"
+    "  work        memory per vertex and flops per step against the paper's cost model\n"
     "\n"
     "common options:\n"
     "  --quick          short smoke configuration\n"
     "  --full           add the slow configurations (128² peers)\n"
     "  --out DIR        results folder (default bench-out)\n"
     "  --steps N        timed steps per configuration (mode default otherwise)\n"
+    "  --size N         one grid size only (scaling, work)\n"
     "  --threads N      solver threads (only 1 until sim::SolverOptions has a threads option)\n"
     "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-4)\n"
     "  --peers-dir DIR  prebuilt peer programs (peers mode)\n"
@@ -48,7 +50,8 @@ int main(int argc, char** argv) {
                              {"peers", RunPeers, kPeersHelp},
                              {"accuracy", RunAccuracy, kAccuracyHelp},
                              {"stability", RunStability, kStabilityHelp},
-                             {"trimming", RunTrimming, kTrimmingHelp}};
+                             {"trimming", RunTrimming, kTrimmingHelp},
+                             {"work", RunWork, kWorkHelp}};
   if (options->mode.empty()) {
     std::fputs(kUsage, options->help ? stdout : stderr);
     return options->help ? 0 : 2;

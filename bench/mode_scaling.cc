@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "fabric/sim/state.h"
+#include "heap_usage.h"
 #include "modes.h"
 #include "progress.h"
 #include "report.h"
@@ -18,11 +19,12 @@ const char* const kScalingHelp =
     "  default 1e-4) while its fingertip presses and strokes (t = 0.5 s to 2 s): median, p99,\n"
     "  p99.9 of every step timed alone, and the split into update / PCG / rest (medians of a\n"
     "  second, instrumented pass). --quick: 16² and 32², 300 steps. --steps N: timed steps per\n"
-    "  size (default 1500, 1000 at 128²), after 500 untimed steps. Writes scaling.csv,\n"
-    "  scaling_{split,parts,tail}.svg, scaling.md.\n";
+    "  size (default 1500, 1000 at 128²), after 500 untimed steps. --size N: that grid only.\n"
+    "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md.\n";
 
 int RunScaling(const BenchOptions& options, const std::string& command) {
   std::vector<int> sizes = options.quick ? std::vector<int>{16, 32} : std::vector<int>{16, 32, 64, 128};
+  if (options.size > 0) sizes = {options.size};
   auto steps_for = [&](int n) -> long {
     if (options.steps > 0) return options.steps;
     if (options.quick) return 300;
@@ -36,13 +38,13 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
-                 "replay_mismatches"});
+                 "replay_mismatches", "heap_bytes_per_vertex"});
   std::vector<std::string> cats;
   Series update = NamedSeries("update (forces, rotations, assembly)"), pcg = NamedSeries("PCG"), rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
   std::string table =
       "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) | steps at the "
-      "iteration cap |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "iteration cap | heap per vertex |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   Progress bar("scaling", total, options.progress);
   long done = 0;
   for (int n : sizes) {
@@ -54,14 +56,16 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
       std::fprintf(stderr, "error: %s\n", s.error().c_str());
       return 2;
     }
+    const long long heap0 = HeapBytesInUse();
     auto model = Build(spec);
     if (!model) {
       std::fprintf(stderr, "error: %d²: %s\n", n, model.error().c_str());
       return 1;
     }
+    sim::State state = sim::MakeState(*model);
+    const double bytes_per_vertex = static_cast<double>(HeapBytesInUse() - heap0) / model->num_vertices;
     bar.SetLabel(std::to_string(n) + "² step times");
     const long steps = steps_for(n);
-    sim::State state = sim::MakeState(*model);
     const StepTimes times = TimeSteps(*model, state, warmup, steps, [&](long k) { bar.Update(done + k); });
     done += warmup + steps;
     bar.SetLabel(std::to_string(n) + "² split");
@@ -80,7 +84,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(st.mean), CsvNumber(st.max), std::to_string(ss.samples), CsvNumber(ss.median),
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
-             std::to_string(split.replay_mismatches)});
+             std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex)});
     cats.push_back(std::to_string(n) + "²");
     update.y.push_back(su.median);
     pcg.y.push_back(sp.median);
@@ -92,7 +96,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     table += "| " + std::to_string(n) + "² = " + std::to_string(model->num_vertices) + " | " +
              std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
              Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) +
-             " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " |\n";
+             " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " | " +
+             Fixed(bytes_per_vertex, 0) + " B (" + Fixed(bytes_per_vertex / 8, 0) + " doubles) |\n";
   }
   bar.Finish();
 
@@ -131,7 +136,9 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               "PCG tolerance " + CsvNumber(options.tolerance) + ", at most 100 iterations, warm start. Threads: " + std::to_string(options.threads) +
               (SolverHasThreads() ? "." : " (sim::SolverOptions has no threads option yet: single thread only).") +
               " Each step is timed alone (steady_clock); the split comes from a second pass that times "
-              "ComputeForces and a replay of the step's PCG solve on copies of the state.\n\n" + table +
+              "ComputeForces and a replay of the step's PCG solve on copies of the state. Heap per vertex: the "
+              "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "
+              "(the paper's model: 607 floats per vertex).\n\n" + table +
               "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n\n");
   return report.Finish() ? 0 : 1;
 }

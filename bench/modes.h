@@ -13,11 +13,13 @@ int RunPeers(const BenchOptions& options, const std::string& command);
 int RunAccuracy(const BenchOptions& options, const std::string& command);
 int RunStability(const BenchOptions& options, const std::string& command);
 int RunTrimming(const BenchOptions& options, const std::string& command);
+int RunWork(const BenchOptions& options, const std::string& command);
 
 extern const char* const kScalingHelp;
 extern const char* const kPeersHelp;
 extern const char* const kAccuracyHelp;
 extern const char* const kStabilityHelp;
 extern const char* const kTrimmingHelp;
+extern const char* const kWorkHelp;
 
 }  // namespace fabric::bench

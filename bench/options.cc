@@ -71,7 +71,7 @@ Result<BenchOptions> ParseOptions(int argc, char** argv) {
       auto v = value();
       if (!v) return Error{v.error()};
       (a == "--out" ? o.out : a == "--peers-dir" ? o.peers_dir : o.peers_src) = *v;
-    } else if (a == "--threads" || a == "--steps" || a == "--tolerance") {
+    } else if (a == "--threads" || a == "--steps" || a == "--tolerance" || a == "--size") {
       double v = 0;
       if (Status s = number(&v); !s) return Error{s.error()};
       if (a == "--tolerance") {
@@ -81,6 +81,9 @@ Result<BenchOptions> ParseOptions(int argc, char** argv) {
         return Error{a + " must be a positive integer"};
       } else if (a == "--threads") {
         o.threads = static_cast<int>(v);
+      } else if (a == "--size") {
+        if (v < 3 || v > 1024) return Error{"--size must lie in [3, 1024]"};
+        o.size = static_cast<int>(v);
       } else {
         o.steps = static_cast<long>(v);
       }

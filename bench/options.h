@@ -19,6 +19,7 @@ struct BenchOptions {
   int threads = 1;         // solver threads, passed through when SolverOptions has a threads field
   double tolerance = 1e-4;  // PCG relative tolerance of the timing scenes (figure8-press.json's)
   long steps = 0;          // timed steps per configuration; 0: the mode's default
+  int size = 0;            // one grid size only (scaling, work); 0: the mode's sizes
   std::string peers_dir;   // prebuilt peer programs (bt_cloth, mj_cloth); empty: build them
   std::string peers_src = "../shared/peers";  // the peers' sources and build scripts
 };

@@ -49,6 +49,42 @@ $bin peers $quick --out "$out" --peers-src "$peers_src"
 $bin accuracy $quick --out "$out"
 # exit code 3: a non-finite number escaped; the report says where, and the script goes on
 $bin stability $quick --out "$out" || [ $? -eq 3 ]
+$bin work $quick --out "$out"
+
+# instructions per step inside sim::Step, counted by callgrind (this VM has no hardware counters)
+cg_steps=20
+if command -v valgrind > /dev/null; then
+  sizes="16 32"
+  [ -n "$quick" ] && sizes="16"
+  {
+    printf '%s\n' "Instructions per step, counted by callgrind inside \`sim::Step\` only (client requests around" \
+      "the $cg_steps counted steps: \`valgrind --tool=callgrind --collect-atstart=no $bin work --size N --steps $cg_steps\`):"
+    echo
+    echo "| vertices | instructions per step |"
+    echo "|---|---|"
+  } > "$out/work_callgrind.md"
+  echo "n,steps,instructions_per_step" > "$out/work_callgrind.csv"
+  scratch=$(mktemp -d)
+  for n in $sizes; do
+    cg=$scratch/callgrind.out
+    valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$cg" \
+      $bin work --size "$n" --steps $cg_steps --no-progress --out "$scratch" > /dev/null 2>&1
+    ir=$(awk '/^summary:/ {print $2}' "$cg")
+    rm -f "$cg"
+    if [ -z "$ir" ] || [ "$ir" = 0 ]; then
+      echo "$n,$cg_steps,nan" >> "$out/work_callgrind.csv"
+      echo "| ${n}² | callgrind run failed |" >> "$out/work_callgrind.md"
+      continue
+    fi
+    per_step=$(awk -v ir="$ir" -v s=$cg_steps 'BEGIN {printf "%.0f", ir / s}')
+    echo "$n,$cg_steps,$per_step" >> "$out/work_callgrind.csv"
+    echo "| ${n}² | $(awk -v x="$per_step" 'BEGIN {printf "%.2f M", x / 1e6}') |" >> "$out/work_callgrind.md"
+  done
+  cat "$out/work_callgrind.md" >> "$out/work.md"
+  rm -r "$out/work_callgrind.md" "$scratch"
+else
+  echo "valgrind is not installed: instruction counts not measured." >> "$out/work.md"
+fi
 
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
 mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
@@ -65,13 +101,14 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo "- Load average at the end of the run: $(cut -d' ' -f1-3 /proc/loadavg) (the machine is shared: tails are noisy)"
   echo "- Results: [\`perf/\`](perf/) (CSV per mode, SVG per figure); how they are measured: [bench/README.md](../bench/README.md)"
   echo
-  for mode in scaling trimming peers accuracy stability; do
+  for mode in scaling trimming peers accuracy stability work; do
     case $mode in
       scaling) title="Scaling: step time against size (the paper's figure 9)";;
       trimming) title="Scene trimming: a scene pays only for the terms it uses";;
       peers) title="Peers: Bullet and MuJoCo on the same scene";;
       accuracy) title="Accuracy: error against run time";;
       stability) title="Stability on stiff and extreme cases";;
+      work) title="Memory and work per step against the paper's cost model";;
     esac
     echo "## $title"
     echo

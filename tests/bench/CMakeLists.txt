@@ -1,11 +1,11 @@
 # fabric-bench: the CSV and SVG writers, the stability harness, and the program itself.
-foreach(name csv svg_plot stability)
+foreach(name csv options svg_plot stability)
   fabric_add_test(bench_${name}_test SOURCES ${name}_test.cc LIBS fabric_bench_lib)
   target_include_directories(bench_${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 # the program: help for every mode, and the quick stability matrix runs and exits 0
 add_test(NAME bench_cli_help COMMAND fabric-bench --help)
-foreach(mode scaling peers accuracy stability trimming)
+foreach(mode scaling peers accuracy stability trimming work)
   add_test(NAME bench_cli_help_${mode} COMMAND fabric-bench ${mode} --help)
 endforeach()
 add_test(NAME bench_cli_unknown_mode COMMAND fabric-bench no-such-mode)
