@@ -38,13 +38,13 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
-                 "replay_mismatches", "heap_bytes_per_vertex"});
+                 "replay_mismatches", "heap_bytes_per_vertex", "contact_vertices_mean"});
   std::vector<std::string> cats;
   Series update = NamedSeries("update (forces, rotations, assembly)"), pcg = NamedSeries("PCG"), rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
   std::string table =
       "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) | steps at the "
-      "iteration cap | heap per vertex |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "iteration cap | contact vertices (mean) | heap per vertex |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Progress bar("scaling", total, options.progress);
   long done = 0;
   for (int n : sizes) {
@@ -84,7 +84,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(st.mean), CsvNumber(st.max), std::to_string(ss.samples), CsvNumber(ss.median),
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
-             std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex)});
+             std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex),
+             CsvNumber(Summarise(times.contacts).mean)});
     cats.push_back(std::to_string(n) + "²");
     update.y.push_back(su.median);
     pcg.y.push_back(sp.median);
@@ -97,6 +98,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
              Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) +
              " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " | " +
+             Fixed(Summarise(times.contacts).mean, 1) + " | " +
              Fixed(bytes_per_vertex, 0) + " B (" + Fixed(bytes_per_vertex / 8, 0) + " doubles) |\n";
   }
   bar.Finish();

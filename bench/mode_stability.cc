@@ -46,7 +46,11 @@ sim::Material StabilityMaterial(double k, double b, double rho) {
   return m;
 }
 
-// the figure-8 layout: pinned x- and y-, a fingertip rising slowly into the centre from below
+// vertex (7, 7) of the 16² grid, near the centre: contact is per vertex, so a fingertip (8 mm)
+// placed between vertices 13 mm apart would touch nothing
+const Eigen::Vector3d kVertex77(7 * 0.2 / (kN - 1), 7 * 0.2 / (kN - 1), 0.0);
+
+// the figure-8 layout: pinned x- and y-, a fingertip rising 5 mm into vertex (7, 7) from below
 sim::SceneSpec BaseScene(double k, double b, double rho, double dt, double tol) {
   ClothOptions co;
   co.n = kN;
@@ -54,30 +58,32 @@ sim::SceneSpec BaseScene(double k, double b, double rho, double dt, double tol) 
   co.tolerance = tol;
   sim::SceneSpec spec = PaperCloth(co);
   spec.material = StabilityMaterial(k, b, rho);
-  spec.fingers[0].path = {{0.0, Eigen::Vector3d(0.1, 0.1, -0.010)}, {0.2, Eigen::Vector3d(0.1, 0.1, -0.005)}};
+  spec.fingers[0].path = {{0.0, kVertex77 + Eigen::Vector3d(0, 0, -0.010)},
+                          {0.2, kVertex77 + Eigen::Vector3d(0, 0, -0.003)}};
   return spec;
 }
 
-// all four edges pinned, a fingertip pressed 4 mm from above, then swept along x at `speed`
+// all four edges pinned, a fingertip pressed 5 mm from above, then swept along the vertex row
+// j = 7 at `speed` (its footprint in the cloth plane, 7.4 mm, always covers a vertex of the row)
 sim::SceneSpec SweepScene(double k, double speed, double dt, double duration, double tol) {
   sim::SceneSpec spec = PressedCloth(kN, 0.004, dt, tol);
   spec.material = StabilityMaterial(k, 1.5e-5, 0.2);
   spec.solver.max_iterations = 100;
   sim::FingerSpec& f = spec.fingers[0];
   f.friction_static = f.friction_kinetic = 0.5;
-  const double z = 0.008 - 0.004, x0 = 0.06, x1 = 0.14;
-  f.path = {{0.0, Eigen::Vector3d(x0, 0.1, 0.009)}, {0.02, Eigen::Vector3d(x0, 0.1, z)}};
+  const double z = 0.008 - 0.005, x0 = 0.06, x1 = 0.14, y = kVertex77.y();
+  f.path = {{0.0, Eigen::Vector3d(x0, y, 0.009)}, {0.02, Eigen::Vector3d(x0, y, z)}};
   double t = 0.02;
   bool right = true;
   while (t < duration && speed > 0) {
     t += (x1 - x0) / speed;
-    f.path.push_back({t, Eigen::Vector3d(right ? x1 : x0, 0.1, z)});
+    f.path.push_back({t, Eigen::Vector3d(right ? x1 : x0, y, z)});
     right = !right;
   }
   return spec;
 }
 
-// all four edges pinned, the centre pinched between index (above) and thumb (below) with
+// all four edges pinned, vertex (7, 7) pinched between index (above) and thumb (below) with
 // `grip` N, friction 0.5, the pinch then pulled 3 cm along x at `speed`
 sim::SceneSpec PinchScene(double grip, double speed, double dt, double tol) {
   sim::SceneSpec spec = PressedCloth(kN, 0.0, dt, tol);
@@ -91,7 +97,7 @@ sim::SceneSpec PinchScene(double grip, double speed, double dt, double tol) {
     const double sign = f == &index ? 1.0 : -1.0;
     f->friction_static = f->friction_kinetic = 0.5;
     f->grip = grip;
-    const Eigen::Vector3d at(0.1, 0.1, sign * (r - overlap / 2));
+    const Eigen::Vector3d at = kVertex77 + Eigen::Vector3d(0, 0, sign * (r - overlap / 2));
     f->path = {{0.0, at}, {0.05, at}};
     if (speed > 0) f->path.push_back({0.05 + pull / speed, at + Eigen::Vector3d(pull, 0, 0)});
   }
@@ -200,7 +206,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"group", "membrane_N_per_m", "bending_N_m", "density_kg_m2", "dt_ms", "finger_speed_m_s",
                  "grip_N", "mesh", "mesh_accepted", "mesh_message", "steps", "sim_time_s", "verdict", "stable",
                  "finite", "rejected", "state_rejected_steps", "indefinite", "nonfinite", "not_converged", "max_energy_growth",
-                 "max_speed_m_s", "pcg_iterations_median", "pcg_iterations_max", "max_finger_force_N"});
+                 "max_speed_m_s", "pcg_iterations_median", "pcg_iterations_max", "max_finger_force_N",
+                 "contact_steps"});
   CellLimits limits;
   Progress bar("stability", static_cast<long>(cells.size()), options.progress);
   std::map<std::string, Series> k_dt, b_dt;
@@ -209,7 +216,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   int escaped = 0;
   std::string table =
       "| group | k (N/m) | B (N·m) | ρ (kg/m²) | dt (ms) | finger (m/s) | grip (N) | mesh | verdict | energy growth | "
-      "rejected | not conv. | PCG it. median/max | max speed (m/s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "rejected | not conv. | PCG it. median/max | max speed (m/s) | steps in contact | max finger force (N) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     Cell& c = cells[i];
     bar.SetLabel(c.group + " " + c.mesh);
@@ -225,7 +233,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
       row.insert(row.end(), {"0", "0", "mesh rejected", "no"});
       csv.Row(row);
       ++counts["mesh rejected"];
-      table += head + "rejected: " + model.error() + " | | | | | |\n";
+      table += head + "rejected: " + model.error() + " | | | | | | | |\n";
       continue;
     }
     sim::State state = sim::MakeState(*model);
@@ -238,11 +246,13 @@ int RunStability(const BenchOptions& options, const std::string& command) {
                            std::to_string(r.indefinite),
                            std::to_string(r.nonfinite), std::to_string(r.not_converged), Sci(r.max_energy_growth),
                            Sci(r.max_speed), Sci(r.median_iterations), Sci(r.max_iterations),
-                           Sci(r.max_finger_force)});
+                           Sci(r.max_finger_force), std::to_string(r.contact_steps)});
     csv.Row(row);
     table += head + (r.stable() ? verdict : "**" + verdict + "**") + " | " + Sci(r.max_energy_growth) + " | " +
              std::to_string(r.rejected) + " | " + std::to_string(r.not_converged) + " | " +
-             Fixed(r.median_iterations, 0) + "/" + Fixed(r.max_iterations, 0) + " | " + Fixed(r.max_speed, 3) + " |\n";
+             Fixed(r.median_iterations, 0) + "/" + Fixed(r.max_iterations, 0) + " | " + Fixed(r.max_speed, 3) + " | " +
+             std::to_string(r.contact_steps) + "/" + std::to_string(r.steps) + " | " + Fixed(r.max_finger_force, 3) +
+             " |\n";
     if (c.group == "stiffness x dt" || c.group == "bending x dt") {
       auto& map = c.group == "stiffness x dt" ? k_dt : b_dt;
       Series& s = map[verdict];
@@ -288,9 +298,11 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   report.Text("16² cloth, 20 x 20 cm, " + std::to_string(steps) + " steps per cell, PCG tolerance " +
               Sci(options.tolerance) + ", at most 100 iterations (2000 for none). Membrane: warp k, weft 0.8 k, "
               "shear 0.08 k, Poisson 0.3; bending B, weft 0.8 B; viscosity 2 ms / 10 ms. Base cells: edges x-, y- "
-              "pinned, a fingertip rising 5 mm into the centre from below over 0.2 s. Finger-speed cells: four edges "
-              "pinned, the fingertip pressed 4 mm from above and swept between x = 6 and 14 cm. Pinch cells: index "
-              "above, thumb below, grip 10 N each, friction 0.5, pulled 3 cm along x.\n\n"
+              "pinned, a fingertip rising from below into vertex (7, 7) until its top is 5 mm above the plane "
+              "(0.2 s). Finger-speed cells: four edges pinned, the fingertip pressed 5 mm from above and swept "
+              "along the vertex row j = 7 between x = 6 and 14 cm. Pinch cells: vertex (7, 7) between index above "
+              "and thumb below (0.5 mm overlap), grip 10 N each, friction 0.5, pulled 3 cm along x. Contact is "
+              "per vertex: \"steps in contact\" shows that the fingertip did touch the cloth.\n\n"
               "A cell is *stable* when positions, velocities and finger forces stay finite, the total energy never "
               "exceeds its start plus the fingers' work by more than " + Sci(100 * limits.energy_growth) +
               " % of m g L (L the rest diagonal), no vertex exceeds " + Sci(limits.max_speed) +

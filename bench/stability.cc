@@ -72,10 +72,13 @@ CellResult RunCell(const sim::Model& model, sim::State& state, long steps, const
       continue;
     }
     // the force the cloth exerts on a finger is f; the finger does -f·v dt on the cloth
+    bool touching = false;
     for (const sim::FingerState& f : state.fingers) {
+      touching = touching || !f.contacts.empty();
       if (!rejected) work_in -= f.force.dot(f.velocity) * model.dt;
       r.max_finger_force = std::max(r.max_finger_force, f.force.norm());
     }
+    if (touching) ++r.contact_steps;
     const double growth = (sim::ComputeEnergies(model, state).total() - e0 - work_in) / scale;
     r.max_energy_growth = std::max(r.max_energy_growth, growth);
     r.max_speed = std::max(r.max_speed, sim::MaxSpeed(state));

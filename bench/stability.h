@@ -37,6 +37,7 @@ struct CellResult {
   double max_speed = 0.0;          // m/s
   double median_iterations = 0.0, max_iterations = 0.0;
   double max_finger_force = 0.0;   // N
+  long contact_steps = 0;          // steps with at least one vertex touching a finger
   Verdict verdict = Verdict::kStable;
   bool stable() const { return verdict == Verdict::kStable; }
 };

@@ -36,6 +36,9 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
     if (k < warmup) continue;
     t.step_us.push_back(Micros(t0, t1));
     t.iterations.push_back(state.last_solve.iterations);
+    double touching = 0;
+    for (const sim::FingerState& f : state.fingers) touching += static_cast<double>(f.contacts.size());
+    t.contacts.push_back(touching);
     if (status == sim::StepStatus::kNotConverged) ++t.not_converged;
     if (Rejected(status)) ++t.rejected;
     if (progress && (k & 15) == 0) progress(k + 1);

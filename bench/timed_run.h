@@ -12,6 +12,7 @@ namespace fabric::bench {
 struct StepTimes {
   std::vector<double> step_us;   // wall time of each Step call, µs
   std::vector<double> iterations;  // PCG iterations per step
+  std::vector<double> contacts;    // vertices touching a fingertip, per step
   long not_converged = 0, rejected = 0;
 };
 
