@@ -214,6 +214,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   std::map<double, Series> iters_by_dt;
   std::map<std::string, int> counts;
   int escaped = 0;
+  std::string unstable;  // one line of facts per cell that is not stable
+  std::map<std::string, std::string> capped_verdict;  // bad mesh -> verdict with the 2000 cap
   std::string table =
       "| group | k (N/m) | B (N·m) | ρ (kg/m²) | dt (ms) | finger (m/s) | grip (N) | mesh | verdict | energy growth | "
       "rejected | not conv. | PCG it. median/max | max speed (m/s) | steps in contact | max finger force (N) |\n"
@@ -240,6 +242,18 @@ int RunStability(const BenchOptions& options, const std::string& command) {
     const CellResult r = RunCell(*model, state, steps, limits);
     const std::string verdict = ToString(r.verdict);
     ++counts[verdict];
+    if (c.name == "PCG cap 2000") capped_verdict[c.mesh] = verdict;
+    if (!r.stable()) {
+      unstable += "- " + c.group + (c.name.empty() ? "" : " (" + c.name + ")") + ", k " + Sci(c.k) + " N/m, B " +
+                  Sci(c.b) + " N·m, ρ " + Sci(c.rho) + " kg/m², dt " + Sci(1e3 * c.dt) + " ms" +
+                  (c.speed > 0 ? ", finger " + Sci(c.speed) + " m/s" : "") +
+                  (c.grip > 0 ? ", grip " + Sci(c.grip) + " N" : "") + (c.mesh != "grid" ? ", " + c.mesh : "") +
+                  ": " + verdict + "; energy grew " + Sci(r.max_energy_growth) + " m g L beyond the fingers' work, max speed " +
+                  Fixed(r.max_speed, 2) + " m/s; PCG at its iteration cap in " + std::to_string(r.not_converged) + "/" +
+                  std::to_string(r.steps) + " steps (accepted as kNotConverged); rejected " +
+                  std::to_string(r.rejected) + "; fingertip in contact " + std::to_string(r.contact_steps) +
+                  " steps, max finger force " + Fixed(r.max_finger_force, 3) + " N@@" + c.mesh + "@@\n";
+    }
     if (r.verdict == Verdict::kNonFiniteEscaped) ++escaped;
     row.insert(row.end(), {std::to_string(r.steps), Sci(r.sim_time), verdict, r.stable() ? "yes" : "no",
                            r.finite ? "yes" : "no", std::to_string(r.rejected), std::to_string(state.rejected_steps),
@@ -293,6 +307,16 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   for (const auto& [dt, s] : iters_by_dt) it.series.push_back(s);
   report.Svg("stability_iterations.svg", RenderLinePlot(it));
 
+  // the bad meshes: say whether the same mesh was stable with the PCG converged
+  for (size_t p = unstable.find("@@"); p != std::string::npos; p = unstable.find("@@")) {
+    const size_t q = unstable.find("@@", p + 2);
+    const std::string mesh = unstable.substr(p + 2, q - p - 2);
+    const auto capped = capped_verdict.find(mesh);
+    const std::string note = (mesh != "grid" && capped != capped_verdict.end())
+                                 ? "; the same mesh with a 2000-iteration cap: " + capped->second
+                                 : "";
+    unstable.replace(p, q + 2 - p, note);
+  }
   std::string summary;
   for (const auto& [name, n] : counts) summary += "- " + name + ": " + std::to_string(n) + " cells\n";
   report.Text("16² cloth, 20 x 20 cm, " + std::to_string(steps) + " steps per cell, PCG tolerance " +
@@ -310,6 +334,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
               "(kIndefinite/kNonFinite) and the solver carried on.\n\n" + summary + "\n" +
               (escaped > 0 ? "**" + std::to_string(escaped) + " cell(s) let a non-finite number escape.**\n\n"
                            : "No cell let a non-finite number reach the output.\n\n") +
+              (unstable.empty() ? "" : "Cells that are not stable, with the facts the run recorded about them:\n\n" +
+                                           unstable + "\n") +
               table + "\n![k x dt](perf/stability_k_dt.svg)\n![B x dt](perf/stability_b_dt.svg)\n"
               "![iterations](perf/stability_iterations.svg)\n\n");
   if (!report.Finish()) return 1;
