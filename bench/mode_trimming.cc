@@ -13,15 +13,15 @@
 namespace fabric::bench {
 
 const char* const kTrimmingHelp =
-    "fabric-bench trimming [--quick] [--steps N] [--tolerance T] [--out DIR]\n"
-    "  The figure-8 cloth (32² and 64²; --quick: 32² only) compiled with every combination of\n"
+    "fabric-bench trimming [--quick] [--full] [--steps N] [--tolerance T] [--out DIR]\n"
+    "  The figure-8 cloth (32²; --full: also 64²) compiled with every combination of\n"
     "  bending, viscosity and one fingertip, and the median/p99 step time of each with its PCG\n"
     "  iterations, its update/PCG/rest split and the components the Model reports. Default 600\n"
     "  timed steps (--quick 200).\n"
     "  Writes trimming.csv, trimming.svg, trimming.md.\n";
 
 int RunTrimming(const BenchOptions& options, const std::string& command) {
-  const std::vector<int> sizes = options.quick ? std::vector<int>{32} : std::vector<int>{32, 64};
+  const std::vector<int> sizes = options.full ? std::vector<int>{32, 64} : std::vector<int>{32};
   const long steps = options.steps > 0 ? options.steps : options.quick ? 200 : 600;
   const long split_steps = std::max(100L, steps / 4);
   const long warmup = 500;  // into the fingertip's contact phase (see scaling)
