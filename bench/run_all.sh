@@ -42,14 +42,27 @@ bin=build/bin/fabric-bench
 
 mkdir -p "$out"
 rm -f "$out"/*.md
-# one mode at a time, so that no two benchmarks share the cores
-$bin scaling $quick --out "$out"
-$bin trimming $quick --out "$out"
-$bin peers $quick --out "$out" --peers-src "$peers_src"
-$bin accuracy $quick --out "$out"
-# exit code 3: a non-finite number escaped; the report says where, and the script goes on
-$bin stability $quick --out "$out" || [ $? -eq 3 ]
-$bin work $quick --out "$out"
+# one mode at a time, so that no two benchmarks share the cores; a failing mode is reported in
+# the document (its section says so) and the others still run
+failed=""
+run_mode() {
+  local mode=$1
+  shift
+  local rc=0
+  $bin "$mode" $quick --out "$out" "$@" || rc=$?
+  # stability's exit code 3 means a non-finite number escaped: its report says where
+  if [ $rc -ne 0 ] && ! { [ "$mode" = stability ] && [ $rc -eq 3 ]; }; then
+    echo "run_all: $mode failed (exit code $rc)"
+    failed="$failed $mode"
+    rm -f "$out/$mode.md"
+  fi
+}
+run_mode scaling
+run_mode trimming
+run_mode peers --peers-src "$peers_src"
+run_mode accuracy
+run_mode stability
+run_mode work
 
 # instructions per step inside sim::Step, counted by callgrind (this VM has no hardware counters)
 cg_steps=20
@@ -143,3 +156,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   done
 } > "$doc"
 echo "run_all: wrote $doc"
+if [ -n "$failed" ]; then
+  echo "run_all: failed modes:$failed"
+  exit 1
+fi
