@@ -74,7 +74,7 @@ Outcome Simulate(const sim::Model& model, double duration, const std::function<v
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     its.push_back(state.last_solve.iterations);
     if (s == sim::StepStatus::kNotConverged) ++o.not_converged;
-    if (s == sim::StepStatus::kIndefinite || s == sim::StepStatus::kNonFinite) ++o.rejected;
+    if (sim::Rejected(s)) ++o.rejected;
     if (observe) observe(state);
   }
   const TimeStats t = Summarise(us);

@@ -205,7 +205,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   Report report(options, "stability", command);
   CsvWriter csv({"group", "membrane_N_per_m", "bending_N_m", "density_kg_m2", "dt_ms", "finger_speed_m_s",
                  "grip_N", "mesh", "mesh_accepted", "mesh_message", "steps", "sim_time_s", "verdict", "stable",
-                 "finite", "rejected", "state_rejected_steps", "indefinite", "nonfinite", "not_converged", "max_energy_growth",
+                 "finite", "rejected", "state_rejected_steps", "indefinite", "nonfinite", "diverged", "not_converged", "max_energy_growth",
                  "max_speed_m_s", "pcg_iterations_median", "pcg_iterations_max", "max_finger_force_N",
                  "contact_steps"});
   CellLimits limits;
@@ -258,7 +258,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
     row.insert(row.end(), {std::to_string(r.steps), Sci(r.sim_time), verdict, r.stable() ? "yes" : "no",
                            r.finite ? "yes" : "no", std::to_string(r.rejected), std::to_string(state.rejected_steps),
                            std::to_string(r.indefinite),
-                           std::to_string(r.nonfinite), std::to_string(r.not_converged), Sci(r.max_energy_growth),
+                           std::to_string(r.nonfinite), std::to_string(r.diverged), std::to_string(r.not_converged), Sci(r.max_energy_growth),
                            Sci(r.max_speed), Sci(r.median_iterations), Sci(r.max_iterations),
                            Sci(r.max_finger_force), std::to_string(r.contact_steps)});
     csv.Row(row);
@@ -331,7 +331,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
               "exceeds its start plus the fingers' work by more than " + Sci(100 * limits.energy_growth) +
               " % of m g L (L the rest diagonal), no vertex exceeds " + Sci(limits.max_speed) +
               " m/s, and the solver rejected no step. *recovered*: bounded, but some steps were rejected "
-              "(kIndefinite/kNonFinite) and the solver carried on.\n\n" + summary + "\n" +
+              "(kIndefinite, kNonFinite or kDiverged) and the solver carried on.\n\n" + summary + "\n" +
               (escaped > 0 ? "**" + std::to_string(escaped) + " cell(s) let a non-finite number escape.**\n\n"
                            : "No cell let a non-finite number reach the output.\n\n") +
               (unstable.empty() ? "" : "Cells that are not stable, with the facts the run recorded about them:\n\n" +

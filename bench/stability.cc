@@ -62,8 +62,9 @@ CellResult RunCell(const sim::Model& model, sim::State& state, long steps, const
       case sim::StepStatus::kNotConverged: ++r.not_converged; break;
       case sim::StepStatus::kIndefinite: ++r.indefinite; break;
       case sim::StepStatus::kNonFinite: ++r.nonfinite; break;
+      case sim::StepStatus::kDiverged: ++r.diverged; break;
     }
-    const bool rejected = status == sim::StepStatus::kIndefinite || status == sim::StepStatus::kNonFinite;
+    const bool rejected = sim::Rejected(status);
     if (rejected) ++r.rejected;
     if (!OutputFinite(state)) {
       // what reaches a caller after an accepted step must be finite

@@ -32,7 +32,7 @@ struct CellResult {
   long steps = 0;             // Step calls
   double sim_time = 0.0;      // s actually advanced (rejected steps do not advance)
   bool finite = true;         // x, v and finger forces finite after every step
-  long rejected = 0, indefinite = 0, nonfinite = 0, not_converged = 0;
+  long rejected = 0, indefinite = 0, nonfinite = 0, diverged = 0, not_converged = 0;
   double max_energy_growth = 0.0;  // max over steps of (E - E0 - W_fingers) / (m |g| L)
   double max_speed = 0.0;          // m/s
   double median_iterations = 0.0, max_iterations = 0.0;

@@ -17,9 +17,6 @@ double Micros(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
 
-bool Rejected(sim::StepStatus s) {
-  return s == sim::StepStatus::kIndefinite || s == sim::StepStatus::kNonFinite;
-}
 
 }  // namespace
 
@@ -40,7 +37,7 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
     for (const sim::FingerState& f : state.fingers) touching += static_cast<double>(f.contacts.size());
     t.contacts.push_back(touching);
     if (status == sim::StepStatus::kNotConverged) ++t.not_converged;
-    if (Rejected(status)) ++t.rejected;
+    if (sim::Rejected(status)) ++t.rejected;
     if (progress && (k & 15) == 0) progress(k + 1);
   }
   return t;
@@ -67,7 +64,7 @@ SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, lo
     const auto s0 = Clock::now();
     const sim::StepStatus status = sim::Step(model, state);
     const auto s1 = Clock::now();
-    if (k < warmup || Rejected(status) || model.solver.linear_solver != sim::LinearSolverType::kPcg) continue;
+    if (k < warmup || sim::Rejected(status) || model.solver.linear_solver != sim::LinearSolverType::kPcg) continue;
     // the step's solve, replayed from its warm start
     scratch = state;
     scratch.dv = warm;
