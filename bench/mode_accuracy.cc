@@ -94,6 +94,7 @@ void UseReferenceSolver(sim::SceneSpec& spec) {
 #else
   spec.solver.tolerance = 1e-10;  // no CHOLMOD in this build: a tightly converged PCG instead
   spec.solver.max_iterations = 20000;
+  spec.solver.velocity_tolerance = 1e-12;
 #endif
 }
 
@@ -256,12 +257,13 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     c.title = "Fingertip press (10 mm): finger force error against a fine reference";
     c.error_label = "relative error of the finger force";
     c.resolution_label = "vertices per side";
-    c.reference = std::to_string(ref_n) + "² PCG at relative tolerance 1e-8, dt 0.5 ms";
+    c.reference = std::to_string(ref_n) + "² PCG at relative tolerance 1e-8 (velocity floor 1e-12 m/s), dt 0.5 ms";
     c.settings = q ? Sweeps({17, 25}, 17, {1e-3, 5e-3}, 1e-3, {1e-1, 1e-4}, 1e-4)
                    : Sweeps({17, 25, 33, 41}, 33, {0.5e-3, 1e-3, 2e-3, 5e-3}, 1e-3, {1e-1, 1e-2, 1e-3, 1e-4, 1e-6}, 1e-4);
     c.prepare = [=]() {
       sim::SceneSpec spec = PressedCloth(ref_n, depth, ref_dt, 1e-8);
       spec.solver.max_iterations = 20000;
+      spec.solver.velocity_tolerance = 1e-12;  // m/s: keep the absolute floor out of the reference's way
       auto model = Build(spec);
       if (!model) return;
       Outcome o;
@@ -354,7 +356,9 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
               "of the step times over the simulated time. Circled points fit the 1 kHz haptic budget (median "
               "step under 1 ms at dt <= 1 ms). Viscosity is added where a static answer is compared (catenary: "
               "stretch 10 ms; elastica: bend 50 ms; press: stretch 10 ms) so that the runs settle; it does not "
-              "change the equilibrium.\n\n" + md);
+              "change the equilibrium. The swept tolerance is PCG's relative one; the solver's default absolute floor "
+              "(SolverOptions::velocity_tolerance, " + CsvNumber(sim::SolverOptions{}.velocity_tolerance) +
+              " m/s) applies to every swept setting.\n\n" + md);
   return report.Finish() ? 0 : 1;
 }
 
