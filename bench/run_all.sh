@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# Runs every fabric-bench mode and regenerates docs/performance.md from their results
+# (CSV, SVG and a Markdown fragment per mode in docs/perf/).
+#
+#   bench/run_all.sh            the real run (about 15 minutes on 2 cores), into docs/
+#   bench/run_all.sh --quick    a smoke run of every mode, into bench-out/quick/
+#
+# Environment: PEERS_SRC (default ../shared/peers) holds the peer programs; the peers need
+# libbullet-dev and libmujoco-dev, which this script installs with apt-get when it can (the
+# main build does not need them). Without them the peers mode says so and skips those peers.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+quick=""
+base=docs
+if [ "${1:-}" = "--quick" ]; then
+  quick="--quick"
+  base=bench-out/quick
+fi
+out=$base/perf
+doc=$base/performance.md
+peers_src=${PEERS_SRC:-../shared/peers}
+
+# peer packages, only for the peers mode
+missing=()
+for pkg in libbullet-dev libmujoco-dev; do
+  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  echo "run_all: installing ${missing[*]} for the peers mode"
+  if ! { $sudo_cmd apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq \
+      --no-install-recommends "${missing[@]}"; }; then
+    echo "run_all: could not install ${missing[*]}; the peers mode will report them as missing"
+  fi
+fi
+
+# a release build (warnings are not errors here: this is a measurement, not CI)
+cmake --preset release > /dev/null
+cmake --build --preset release -j "$(nproc)" --target fabric-bench
+bin=build/bin/fabric-bench
+
+mkdir -p "$out"
+rm -f "$out"/*.md
+# one mode at a time, so that no two benchmarks share the cores; a failing mode is reported in
+# the document (its section says so) and the others still run
+failed=""
+run_mode() {
+  local mode=$1
+  shift
+  local rc=0
+  $bin "$mode" $quick --out "$out" "$@" || rc=$?
+  # stability's exit code 3 means a non-finite number escaped: its report says where
+  if [ $rc -ne 0 ] && ! { [ "$mode" = stability ] && [ $rc -eq 3 ]; }; then
+    echo "run_all: $mode failed (exit code $rc)"
+    failed="$failed $mode"
+    rm -f "$out/$mode.md"
+  fi
+}
+run_mode scaling
+run_mode trimming
+run_mode peers --peers-src "$peers_src"
+run_mode accuracy
+run_mode stability
+run_mode work
+
+# instructions per step inside sim::Step, counted by callgrind (this VM has no hardware counters)
+cg_steps=20
+if command -v valgrind > /dev/null; then
+  sizes="16 32"
+  [ -n "$quick" ] && sizes="16"
+  {
+    printf '%s\n' "Instructions per step, counted by callgrind inside \`sim::Step\` only (client requests around" \
+      "the $cg_steps counted steps: \`valgrind --tool=callgrind --collect-atstart=no $bin work --size N --steps $cg_steps\`):"
+    echo
+    echo "| vertices | instructions per step |"
+    echo "|---|---|"
+  } > "$out/work_callgrind.md"
+  echo "n,steps,instructions_per_step" > "$out/work_callgrind.csv"
+  scratch=$(mktemp -d)
+  for n in $sizes; do
+    cg=$scratch/callgrind.out
+    valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$cg" \
+      $bin work --size "$n" --steps $cg_steps --no-progress --out "$scratch" > /dev/null 2>&1
+    ir=$(awk '/^summary:/ {print $2}' "$cg")
+    rm -f "$cg"
+    if [ -z "$ir" ] || [ "$ir" = 0 ]; then
+      echo "$n,$cg_steps,nan" >> "$out/work_callgrind.csv"
+      echo "| ${n}² | callgrind run failed |" >> "$out/work_callgrind.md"
+      continue
+    fi
+    per_step=$(awk -v ir="$ir" -v s=$cg_steps 'BEGIN {printf "%.0f", ir / s}')
+    echo "$n,$cg_steps,$per_step" >> "$out/work_callgrind.csv"
+    echo "| ${n}² | $(awk -v x="$per_step" 'BEGIN {printf "%.2f M", x / 1e6}') |" >> "$out/work_callgrind.md"
+  done
+  cat "$out/work_callgrind.md" >> "$out/work.md"
+  rm -r "$out/work_callgrind.md" "$scratch"
+else
+  echo "valgrind is not installed: instruction counts not measured." >> "$out/work.md"
+fi
+
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
+simd=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -xE 'avx2|fma|avx512f' | tr '\n' ' ')
+cache=$(grep -m1 'cache size' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')
+
+# the issue's targets, read from this run's CSVs (nothing typed in by hand)
+targets() {
+  local sc=$out/scaling.csv pe=$out/peers.csv
+  echo "| target (issue 5) | measured in this run | met |"
+  echo "|---|---|---|"
+  if [ -f "$sc" ]; then
+    awk -F, 'NR > 1 && $1 == 32 {
+      printf "| figure-8 scene 32², median step <= 250 µs (one core) | %.0f µs | %s |\n", $6, ($6 <= 250 ? "yes" : "no")
+      printf "| figure-8 scene 32², p99.9 <= 600 µs | %.0f µs | %s |\n", $8, ($8 <= 600 ? "yes" : "no") }
+      NR > 1 && $1 == 128 {
+      printf "| 128² at 250 Hz or better (median step <= 4 ms) | %.2f ms (%.0f Hz) | %s |\n", $6 / 1000, 1e6 / $6, ($6 <= 4000 ? "yes" : "no") }' "$sc"
+  fi
+  if [ -f "$pe" ]; then
+    awk -F, 'NR > 1 && $1 == "Bullet impl-cg (float)" && $4 == "yes" {
+      printf "| >= 20x faster per step than Bullet impl-cg at N = %s (hang scene) | %.1fx | %s |\n", $2, $10, ($10 >= 20 ? "yes" : "no") }' "$pe"
+  fi
+  echo "| 64² at 1 kHz for 60 s on both cores | not measured here: the solver has no threads option yet, and the 60 s haptic loop is the client's benchmark | – |"
+  echo "| memory per vertex and flops per step against the paper's model, with instruction counts | see the last section | reported |"
+}
+mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
+{
+  echo "# Performance, accuracy and stability of the fabrichand solver"
+  echo
+  echo "Regenerated by \`bench/run_all.sh\` (every figure below states the \`fabric-bench\` command that"
+  echo "produced it; binaries from the \`release\` preset, \`build/bin/fabric-bench\`)."
+  echo
+  echo "- Machine: $cpu, $(nproc) online cores (\`nproc\`), $mem memory, cache $cache, SIMD: $simd; $(uname -sr)"
+  echo "- Compiler: $(c++ --version | head -1)"
+  echo "- Commit: $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- sim bench || echo ' (with local changes)')"
+  echo "- Date: $(date -u '+%Y-%m-%d %H:%M UTC')"
+  echo "- Load average at the end of the run: $(cut -d' ' -f1-3 /proc/loadavg) (the machine is shared: tails are noisy)"
+  echo "- Results: [\`perf/\`](perf/) (CSV per mode, SVG per figure); how they are measured: [bench/README.md](../bench/README.md)"
+  echo
+  echo "## Against the targets of issue 5"
+  echo
+  targets
+  echo
+  for mode in scaling trimming peers accuracy stability work; do
+    case $mode in
+      scaling) title="Scaling: step time against size (the paper's figure 9)";;
+      trimming) title="Scene trimming: a scene pays only for the terms it uses";;
+      peers) title="Peers: Bullet and MuJoCo on the same scene";;
+      accuracy) title="Accuracy: error against run time";;
+      stability) title="Stability on stiff and extreme cases";;
+      work) title="Memory and work per step against the paper's cost model";;
+    esac
+    echo "## $title"
+    echo
+    if [ -f "$out/$mode.md" ]; then cat "$out/$mode.md"; else echo "(no results: the mode failed in this run)"; fi
+    echo
+  done
+} > "$doc"
+echo "run_all: wrote $doc"
+if [ -n "$failed" ]; then
+  echo "run_all: failed modes:$failed"
+  exit 1
+fi
