@@ -1,3 +1,8 @@
+# the closed forms of the validation cases, for fabric-bench and the sim tests
+add_library(fabric_closed_forms closed_forms.cc)
+target_include_directories(fabric_closed_forms PUBLIC .)
+target_link_libraries(fabric_closed_forms PRIVATE fabric_warnings)
+
 # fabric-bench: benchmarks of the solver (scaling, peers, accuracy, stability, trimming).
 # The library holds everything but main() so the tests can check the writers and the harness.
 add_library(fabric_bench_lib
@@ -19,6 +24,6 @@ add_library(fabric_bench_lib
 target_include_directories(fabric_bench_lib PUBLIC .)
 # timed_run.cc replays the step's PCG solve through sim's private system.h (sim/src)
 target_include_directories(fabric_bench_lib PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
-target_link_libraries(fabric_bench_lib PUBLIC fabric::sim fabric_sim_run PRIVATE fabric_warnings)
+target_link_libraries(fabric_bench_lib PUBLIC fabric::sim fabric_sim_run fabric_closed_forms PRIVATE fabric_warnings)
 add_executable(fabric-bench main.cc)
 target_link_libraries(fabric-bench PRIVATE fabric_bench_lib fabric_warnings)

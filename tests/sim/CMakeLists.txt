@@ -1,8 +1,15 @@
 # White-box tests may include sim's private headers (sim/src).
 set(sim_test_libs fabric::sim)
-foreach(name mesh membrane bending forces step energy catenary statics elastica allocation cholmod contact threads)
+foreach(name mesh membrane bending forces step energy statics allocation cholmod contact threads)
   fabric_add_test(sim_${name}_test SOURCES ${name}_test.cc LIBS ${sim_test_libs})
   target_include_directories(sim_${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 target_sources(sim_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cc)
 target_include_directories(sim_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+# the closed-form checks share their reference solutions with fabric-bench
+if(TARGET fabric_closed_forms)
+  foreach(name catenary elastica)
+    fabric_add_test(sim_${name}_test SOURCES ${name}_test.cc LIBS ${sim_test_libs} fabric_closed_forms)
+    target_include_directories(sim_${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endforeach()
+endif()

@@ -5,30 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_forms.h"
 #include "test_scenes.h"
 
 namespace fabric::sim {
 namespace {
 
-struct Catenary {
-  double horizontal_tension;  // H, N
-  double sag;                 // d, m
-};
-
-// span L = L0 between supports at equal height, axial stiffness EA, weight per length w
-Catenary Irvine(double l0, double ea, double w) {
-  const double weight = w * l0;
-  auto span = [&](double h) { return h * l0 / ea + 2.0 * h / w * std::asinh(weight / (2.0 * h)); };
-  // span(H) grows from 0 to beyond L0 as H grows: bisection on log H
-  double lo = 1e-12, hi = 1e6;
-  for (int k = 0; k < 300; ++k) {
-    const double mid = std::sqrt(lo * hi);
-    (span(mid) < l0 ? lo : hi) = mid;
-  }
-  const double h = std::sqrt(lo * hi);
-  const double r = weight / (2.0 * h);
-  return {h, w * l0 * l0 / (8.0 * ea) + h / w * (std::sqrt(1.0 + r * r) - 1.0)};
-}
+using bench::Catenary;
+using bench::Irvine;
 
 struct StripResult {
   double sag;

@@ -5,59 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_forms.h"
 #include "test_scenes.h"
 
 namespace fabric::sim {
 namespace {
 
-struct Tip {
-  double x, z;  // tip position relative to the clamp, m (z < 0 droops)
-};
-
-// RK4 of (θ, θ') from s = 0 with θ'(0) = m; returns θ'(l) and the tip
-Tip Integrate(double b, double w, double l, double m, double* end_slope) {
-  const int n = 4000;
-  const double ds = l / n;
-  double th = 0.0, om = m, x = 0.0, z = 0.0;
-  auto f = [&](double s, double t, double o, double* dt, double* dom) {
-    *dt = o;
-    *dom = -w / b * (l - s) * std::cos(t);
-  };
-  for (int k = 0; k < n; ++k) {
-    const double s = k * ds;
-    double k1t, k1o, k2t, k2o, k3t, k3o, k4t, k4o;
-    f(s, th, om, &k1t, &k1o);
-    f(s + ds / 2, th + ds / 2 * k1t, om + ds / 2 * k1o, &k2t, &k2o);
-    f(s + ds / 2, th + ds / 2 * k2t, om + ds / 2 * k2o, &k3t, &k3o);
-    f(s + ds, th + ds * k3t, om + ds * k3o, &k4t, &k4o);
-    const double th_next = th + ds / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
-    // position by the trapezoid rule on cos θ, sin θ
-    x += ds / 2 * (std::cos(th) + std::cos(th_next));
-    z -= ds / 2 * (std::sin(th) + std::sin(th_next));
-    om += ds / 6 * (k1o + 2 * k2o + 2 * k3o + k4o);
-    th = th_next;
-  }
-  *end_slope = om;
-  return {x, z};
-}
-
-Tip HeavyElastica(double b, double w, double l) {
-  // θ'(l) grows with θ'(0): bisection between 0 and the small-deflection root moment
-  double lo = 0.0, hi = w * l * l / (2.0 * b);
-  for (int k = 0; k < 80; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    double end;
-    Integrate(b, w, l, mid, &end);
-    (end < 0.0 ? lo : hi) = mid;
-  }
-  double end;
-  return Integrate(b, w, l, 0.5 * (lo + hi), &end);
-}
+using bench::ClampPosition;
+using bench::HeavyElastica;
+using bench::Tip;
 
 // Pinning the first two columns holds the slope of the segment between them at zero: the
-// discrete clamp acts at that segment's midpoint. (A clamp at the second column instead shows
-// as a first-order error that is exactly the extra half segment: 2h/l in the tip deflection.)
-double ClampPosition(double length, int nx) { return 0.5 * length / (nx - 1); }
+// discrete clamp acts at that segment's midpoint (ClampPosition). Taking the clamp at the
+// second column instead shows as a first-order error of exactly 2h/l in the tip deflection.
 
 Tip Cantilever(double length, int nx, double rigidity) {
   Material mat;
