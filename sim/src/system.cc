@@ -39,33 +39,32 @@ void MultiplySystem(const Model& model, const State& state, const Eigen::VectorX
   if (model.components.bending) AddBendingProduct(model, state.bending_coeff, x, y);
 }
 
+namespace {
+
+// S x for one vertex
+inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d& x) noexcept {
+  switch (state.filter[i]) {
+    case FilterKind::kFree: return x;
+    case FilterKind::kOneAxis: return x - state.filter_p[i].dot(x) * state.filter_p[i];
+    case FilterKind::kTwoAxes:
+      return x - state.filter_p[i].dot(x) * state.filter_p[i] - state.filter_q[i].dot(x) * state.filter_q[i];
+    case FilterKind::kFixed: return Eigen::Vector3d::Zero();
+  }
+  return x;
+}
+
+}  // namespace
+
 void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept {
   const int nv = static_cast<int>(state.filter.size());
-  for (int i = 0; i < nv; ++i) {
-    auto xi = x.segment<3>(3 * i);
-    switch (state.filter[i]) {
-      case FilterKind::kFree: break;
-      case FilterKind::kOneAxis: xi -= state.filter_p[i].dot(xi) * state.filter_p[i]; break;
-      case FilterKind::kTwoAxes:
-        xi -= state.filter_p[i].dot(xi) * state.filter_p[i] + state.filter_q[i].dot(xi) * state.filter_q[i];
-        break;
-      case FilterKind::kFixed: xi.setZero(); break;
-    }
-  }
+  for (int i = 0; i < nv; ++i) x.segment<3>(3 * i) = Filtered(state, i, x.segment<3>(3 * i));
 }
 
 void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept {
   const int nv = static_cast<int>(state.filter.size());
   for (int i = 0; i < nv; ++i) {
-    auto xi = x.segment<3>(3 * i);
-    switch (state.filter[i]) {
-      case FilterKind::kFree: xi.setZero(); break;
-      case FilterKind::kOneAxis: xi = state.filter_p[i].dot(xi) * state.filter_p[i]; break;
-      case FilterKind::kTwoAxes:
-        xi = state.filter_p[i].dot(xi) * state.filter_p[i] + state.filter_q[i].dot(xi) * state.filter_q[i];
-        break;
-      case FilterKind::kFixed: break;
-    }
+    const Eigen::Vector3d xi = x.segment<3>(3 * i);
+    x.segment<3>(3 * i) = xi - Filtered(state, i, xi);
   }
 }
 
@@ -89,17 +88,6 @@ bool BuildBlockJacobi(const Model& model, State& state) noexcept {
 
 namespace {
 
-// S x for one vertex
-inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d& x) noexcept {
-  switch (state.filter[i]) {
-    case FilterKind::kFree: return x;
-    case FilterKind::kOneAxis: return x - state.filter_p[i].dot(x) * state.filter_p[i];
-    case FilterKind::kTwoAxes:
-      return x - state.filter_p[i].dot(x) * state.filter_p[i] - state.filter_q[i].dot(x) * state.filter_q[i];
-    case FilterKind::kFixed: return Eigen::Vector3d::Zero();
-  }
-  return x;
-}
 
 // (A x)_i for one vertex row
 inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
