@@ -12,6 +12,7 @@ add_library(fabric_sim
   src/state.cc
   src/step.cc
   src/system.cc
+  src/pcg_ssor.cc
   src/version.cc
   src/worker_pair.cc)
 add_library(fabric::sim ALIAS fabric_sim)

@@ -98,6 +98,12 @@ Result<sim::SceneSpec> SceneFromJson(const nlohmann::json& j, const std::string&
     if (s.contains("max_iterations")) spec.solver.max_iterations = s["max_iterations"].get<int>();
     if (s.contains("warm_start")) spec.solver.warm_start = s["warm_start"].get<bool>();
     if (s.contains("threads")) spec.solver.threads = s["threads"].get<int>();
+    if (s.contains("ssor_omega")) spec.solver.ssor_omega = s["ssor_omega"].get<double>();
+    if (s.contains("preconditioner")) {
+      auto type = sim::PreconditionerFromString(s["preconditioner"].get<std::string>());
+      if (!type) return Error{"solver.preconditioner: " + type.error()};
+      spec.solver.preconditioner = *type;
+    }
     if (s.contains("linear_solver")) {
       auto type = sim::LinearSolverFromString(s["linear_solver"].get<std::string>());
       if (!type) return Error{"solver.linear_solver: " + type.error()};

@@ -72,14 +72,22 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   const int n = static_cast<int>(m.rows());
   out.row_start.assign(n + 1, 0);
   out.diag.assign(n, 0.0);
+  out.lower_end.assign(n, 0);
+  out.upper_begin.assign(n, 0);
   for (int i = 0; i < n; ++i) {
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m, i); it; ++it) {
       if (it.value() == 0.0) continue;
+      const int slot = static_cast<int>(out.col.size());
+      if (it.col() < i) out.lower_end[i] = slot + 1;
+      if (it.col() <= i) out.upper_begin[i] = slot + 1;
       out.col.push_back(static_cast<int>(it.col()));
       out.value.push_back(it.value());
       if (it.col() == i) out.diag[i] = it.value();
     }
     out.row_start[i + 1] = static_cast<int>(out.col.size());
+    // rows without lower (upper) entries: the parts start (end) at the row's start
+    out.lower_end[i] = std::max(out.lower_end[i], out.row_start[i]);
+    out.upper_begin[i] = std::max(out.upper_begin[i], out.row_start[i]);
   }
   return out;
 }

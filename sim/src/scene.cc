@@ -20,6 +20,20 @@ Result<LinearSolverType> LinearSolverFromString(const std::string& name) {
   return Error{"unknown linear solver '" + name + "' (expected pcg or cholmod)"};
 }
 
+const char* ToString(PreconditionerType type) {
+  switch (type) {
+    case PreconditionerType::kSsor: return "ssor";
+    case PreconditionerType::kBlockJacobi: return "block_jacobi";
+  }
+  return "?";
+}
+
+Result<PreconditionerType> PreconditionerFromString(const std::string& name) {
+  if (name == "ssor") return PreconditionerType::kSsor;
+  if (name == "block_jacobi") return PreconditionerType::kBlockJacobi;
+  return Error{"unknown preconditioner '" + name + "' (expected ssor or block_jacobi)"};
+}
+
 bool SolverOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& msg) {
     if (error) *error = msg;
@@ -32,6 +46,9 @@ bool SolverOptions::IsValid(std::string* error) const {
     return fail("solver.velocity_tolerance must be a finite non-negative speed (m/s)");
   }
   if (threads != 1 && threads != 2) return fail("solver.threads must be 1 or 2");
+  if (!(std::isfinite(ssor_omega) && ssor_omega > 0.0 && ssor_omega < 2.0)) {
+    return fail("solver.ssor_omega must lie strictly between 0 and 2");
+  }
   if (max_iterations < 1 || max_iterations > 100000) {
     return fail("solver.max_iterations must be between 1 and 100000");
   }

@@ -55,7 +55,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   // solve A dv = b under the filter
   if (!model.solver.warm_start) state.dv.setZero();
   StepStatus status = StepStatus::kOk;
-  const bool definite = internal::BuildBlockJacobi(model, state);
+  const bool definite = internal::BuildPreconditioner(model, state);
   if (!definite || !AllFinite(state.rhs)) {
     status = definite ? StepStatus::kNonFinite : StepStatus::kIndefinite;
 #if FABRIC_WITH_SUITESPARSE

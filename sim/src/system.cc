@@ -39,21 +39,6 @@ void MultiplySystem(const Model& model, const State& state, const Eigen::VectorX
   if (model.components.bending) AddBendingProduct(model, state.bending_coeff, x, y);
 }
 
-namespace {
-
-// S x for one vertex
-inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d& x) noexcept {
-  switch (state.filter[i]) {
-    case FilterKind::kFree: return x;
-    case FilterKind::kOneAxis: return x - state.filter_p[i].dot(x) * state.filter_p[i];
-    case FilterKind::kTwoAxes:
-      return x - state.filter_p[i].dot(x) * state.filter_p[i] - state.filter_q[i].dot(x) * state.filter_q[i];
-    case FilterKind::kFixed: return Eigen::Vector3d::Zero();
-  }
-  return x;
-}
-
-}  // namespace
 
 void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept {
   const int nv = static_cast<int>(state.filter.size());
@@ -89,23 +74,6 @@ bool BuildBlockJacobi(const Model& model, State& state) noexcept {
 namespace {
 
 
-// (A x)_i for one vertex row
-inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  const BlockPattern& p = model.pattern;
-  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
-  for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
-    membrane.noalias() += state.stiffness_blocks[k] * x.segment<3>(3 * p.col[k]);
-  }
-  Eigen::Vector3d y = model.mass[i] * x.segment<3>(3 * i) + state.membrane_coeff * membrane;
-  if (model.components.bending) {
-    const ScalarCsr& kb = model.bending;
-    Eigen::Vector3d bend = Eigen::Vector3d::Zero();
-    for (int k = kb.row_start[i]; k < kb.row_start[i + 1]; ++k) bend += kb.value[k] * x.segment<3>(3 * kb.col[k]);
-    y += state.bending_coeff * bend;
-  }
-  return y;
-}
-
 // runs fn(begin, end, part) over the vertices, split in two when the state has a worker
 template <typename Fn>
 void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
@@ -119,7 +87,7 @@ void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
 
 }  // namespace
 
-SolveStats SolvePcg(const Model& model, State& state) noexcept {
+SolveStats SolvePcgBlockJacobi(const Model& model, State& state) noexcept {
   const int nv = model.num_vertices;
   Eigen::VectorXd& dv = state.dv;
   Eigen::VectorXd& r = state.pcg_r;

@@ -21,17 +21,54 @@ void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& 
 void AddMembraneProduct(const Model& model, const State& state, double scale,
                         const Eigen::VectorXd& x, Eigen::VectorXd& y) noexcept;
 
+// S x for one vertex
+inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d& x) noexcept {
+  switch (state.filter[i]) {
+    case FilterKind::kFree: return x;
+    case FilterKind::kOneAxis: return x - state.filter_p[i].dot(x) * state.filter_p[i];
+    case FilterKind::kTwoAxes:
+      return x - state.filter_p[i].dot(x) * state.filter_p[i] - state.filter_q[i].dot(x) * state.filter_q[i];
+    case FilterKind::kFixed: return Eigen::Vector3d::Zero();
+  }
+  return x;
+}
+
+// (A x)_i for one vertex row
+inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  const BlockPattern& p = model.pattern;
+  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
+  for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+    membrane.noalias() += state.stiffness_blocks[k] * x.segment<3>(3 * p.col[k]);
+  }
+  Eigen::Vector3d y = model.mass[i] * x.segment<3>(3 * i) + state.membrane_coeff * membrane;
+  if (model.components.bending) {
+    const ScalarCsr& kb = model.bending;
+    Eigen::Vector3d bend = Eigen::Vector3d::Zero();
+    for (int k = kb.row_start[i]; k < kb.row_start[i + 1]; ++k) bend += kb.value[k] * x.segment<3>(3 * kb.col[k]);
+    y += state.bending_coeff * bend;
+  }
+  return y;
+}
+
 // x <- S x, per vertex
 void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept;
 // x <- (I - S) x, per vertex
 void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept;
 
-// Inverts the diagonal blocks of A into state.precond (block Jacobi). Returns false when a
-// block is not positive definite.
+// Builds the preconditioner the solver options ask for (after the filter is set). Returns false
+// when a diagonal block of A is not positive definite.
+bool BuildPreconditioner(const Model& model, State& state) noexcept;
+// Inverts the diagonal blocks of A into state.precond (block Jacobi).
 bool BuildBlockJacobi(const Model& model, State& state) noexcept;
+// The SSOR factors of the filtered system: state.precond = ω D̂⁻¹ S, state.diag_block =
+// ((2 - ω) / ω) S A_ii S, with D̂ = S A_ii S + (I - S) per vertex.
+bool BuildSsor(const Model& model, State& state) noexcept;
 
 // The filtered PCG of Baraff & Witkin with the initial guess of Ascher & Boxerman. Solves for
-// state.dv (warm start already in it) from state.rhs and state.z.
+// state.dv (warm start already in it) from state.rhs and state.z, with the preconditioner
+// BuildPreconditioner made.
 SolveStats SolvePcg(const Model& model, State& state) noexcept;
+SolveStats SolvePcgBlockJacobi(const Model& model, State& state) noexcept;
+SolveStats SolvePcgSsor(const Model& model, State& state) noexcept;
 
 }  // namespace fabric::sim::internal

@@ -14,6 +14,7 @@ State PressAndRun(int threads, int steps) {
   testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
   spec.material.damping = {0.002, 0.002};
   spec.solver.threads = threads;
+  spec.solver.preconditioner = PreconditionerType::kBlockJacobi;  // the one both thread counts run
   spec.solver.tolerance = 1e-8;
   spec.solver.velocity_tolerance = 1e-9;
   spec.solver.max_iterations = 1000;

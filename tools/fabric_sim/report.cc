@@ -40,7 +40,8 @@ nlohmann::json BuildReport(const std::string& scene_path, const sim::Model& mode
               {"iterations_max", iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end())},
               {"not_converged_steps", summary.not_converged},
               {"tolerance", model.solver.tolerance},
-              {"max_iterations", model.solver.max_iterations}};
+              {"max_iterations", model.solver.max_iterations},
+              {"preconditioner", sim::ToString(model.solver.effective_preconditioner())}};
   r["step_time_us"] = {
       {"median", Percentile(summary.step_us, 50)},
       {"p99", Percentile(summary.step_us, 99)},

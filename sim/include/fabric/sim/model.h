@@ -42,6 +42,9 @@ struct ScalarCsr {
   std::vector<int> col;        // (nnz)
   std::vector<double> value;   // (nnz)
   std::vector<double> diag;    // (n)
+  // row i's strictly lower part is [row_start[i], lower_end[i]), its strictly upper part
+  // [upper_begin[i], row_start[i + 1]) (columns are sorted), for the SSOR sweeps
+  std::vector<int> lower_end, upper_begin;  // (n)
 };
 
 // Which force terms and features a model was built with: a scene pays only for these.

@@ -20,6 +20,17 @@ enum class LinearSolverType {
 const char* ToString(LinearSolverType type);
 Result<LinearSolverType> LinearSolverFromString(const std::string& name);
 
+// The PCG's preconditioner.
+enum class PreconditionerType {
+  // symmetric block SOR of the filtered system, applied with Eisenstat's trick so that an
+  // iteration costs about one matrix-vector product, like block Jacobi, but converges in
+  // fewer iterations; sequential, so a two-thread solve uses block Jacobi instead
+  kSsor,
+  kBlockJacobi,  // the inverse 3x3 diagonal blocks (Baraff & Witkin)
+};
+const char* ToString(PreconditionerType type);
+Result<PreconditionerType> PreconditionerFromString(const std::string& name);
+
 struct SolverOptions {
   double tolerance = 1e-6;  // relative: stop when r'Pr <= tolerance² b'Pb, with b the filtered
                             // right-hand side (the residual of a zero guess, Baraff & Witkin)
@@ -31,8 +42,14 @@ struct SolverOptions {
   bool warm_start = true;  // start PCG from the previous step's velocity change
   int threads = 1;  // 1, or 2: the PCG's loops split over a persistent second thread
   LinearSolverType linear_solver = LinearSolverType::kPcg;
+  PreconditionerType preconditioner = PreconditionerType::kSsor;
+  double ssor_omega = 1.0;  // relaxation factor of the SSOR preconditioner, 0 < ω < 2
 
   bool IsValid(std::string* error) const;
+  // the preconditioner the PCG really uses: SSOR is sequential, two threads use block Jacobi
+  PreconditionerType effective_preconditioner() const {
+    return threads == 2 ? PreconditionerType::kBlockJacobi : preconditioner;
+  }
 };
 
 struct SceneSpec {

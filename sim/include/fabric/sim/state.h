@@ -88,7 +88,8 @@ struct State {
   Eigen::VectorXd z;  // prescribed velocity change in the constrained directions   (3 nv)
 
   // PCG vectors
-  std::vector<Eigen::Matrix3d> precond;  // inverse diagonal blocks   (nv)
+  std::vector<Eigen::Matrix3d> precond;  // inverse diagonal blocks (SSOR: ω D̂⁻¹ S)   (nv)
+  std::vector<Eigen::Matrix3d> diag_block;  // SSOR only: ((2 - ω) / ω) S A_ii S   (nv)
   Eigen::VectorXd pcg_r, pcg_c, pcg_q, pcg_s;  // (3 nv)
 
   // fingertips, one per model finger (all empty in a scene without fingers)

@@ -1,0 +1,97 @@
+// The SSOR preconditioner (Eisenstat's trick on the filtered system) and block Jacobi solve the
+// same filtered system: both agree with the CHOLMOD reference step by step, through pins,
+// one-axis contact filters and stuck (fixed) contact vertices, and SSOR does it in fewer
+// iterations.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "fabric/sim/contact.h"
+#include "test_scenes.h"
+
+namespace fabric::sim {
+namespace {
+
+// a pinned cloth with a fingertip pressing into it and then stroking it: pins (S = 0), sliding
+// contacts (S = I - n n') and stuck ones (S = 0 with a prescribed z)
+SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double omega) {
+  auto spec = testing::GridScene(0.1, 0.1, 12, 12, testing::ClothMaterial(true));
+  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
+  spec.material.damping = {0.002, 0.002};
+  spec.solver.linear_solver = solver;
+  spec.solver.preconditioner = pc;
+  spec.solver.ssor_omega = omega;
+  spec.solver.tolerance = 1e-12;
+  spec.solver.velocity_tolerance = 0.0;
+  spec.solver.max_iterations = 5000;
+  FingerSpec f;
+  f.name = "index";
+  f.radius = 0.008;
+  f.friction_static = 0.4;
+  f.friction_kinetic = 0.3;
+  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.02, {0.06, 0.06, -0.006}}, {0.12, {0.07, 0.06, -0.03}}};
+  spec.fingers = {f};
+  return spec;
+}
+
+struct Outcome {
+  State state;
+  long iterations = 0;
+  long contact_steps = 0;
+};
+
+Outcome RunSteps(const SceneSpec& spec, int steps) {
+  const Model m = testing::CompileOrDie(spec);
+  Outcome run{MakeState(m)};
+  for (int k = 0; k < steps; ++k) {
+    SetFingersFromPaths(m, run.state);
+    EXPECT_EQ(Step(m, run.state), StepStatus::kOk) << "step " << k;
+    run.iterations += run.state.last_solve.iterations;
+    if (!run.state.contact_vertices.empty()) ++run.contact_steps;
+  }
+  return run;
+}
+
+class Preconditioner : public ::testing::TestWithParam<double> {};
+
+TEST_P(Preconditioner, SsorAndBlockJacobiAgreeWithCholmodThroughContact) {
+  const double omega = GetParam();
+  constexpr int kSteps = 120;
+  const Outcome ref = RunSteps(PressAndStroke(LinearSolverType::kCholmod, PreconditionerType::kSsor, omega), kSteps);
+  const Outcome ssor = RunSteps(PressAndStroke(LinearSolverType::kPcg, PreconditionerType::kSsor, omega), kSteps);
+  const Outcome jacobi = RunSteps(PressAndStroke(LinearSolverType::kPcg, PreconditionerType::kBlockJacobi, omega), kSteps);
+  ASSERT_GT(ref.contact_steps, kSteps / 2) << "the fingertip must be in contact for most steps";
+  std::printf("%ld of %d steps in contact\n", ref.contact_steps, kSteps);
+  for (const Outcome* run : {&ssor, &jacobi}) {
+    EXPECT_LT((run->state.x - ref.state.x).norm(), 1e-9 * ref.state.x.norm());
+    EXPECT_LT((run->state.v - ref.state.v).norm(), 1e-6 * ref.state.v.norm());
+    EXPECT_LT((run->state.reaction - ref.state.reaction).norm(), 1e-6 * ref.state.reaction.norm());
+  }
+  std::printf("omega %.2f: PCG iterations over %d steps: ssor %ld, block jacobi %ld\n", omega, kSteps,
+              ssor.iterations, jacobi.iterations);
+  EXPECT_LT(ssor.iterations, jacobi.iterations);
+}
+
+INSTANTIATE_TEST_SUITE_P(Omegas, Preconditioner, ::testing::Values(0.7, 1.0, 1.3));
+
+TEST(PreconditionerOptions, RelaxationOutsideTheOpenIntervalIsRefused) {
+  SolverOptions o;
+  std::string error;
+  for (double omega : {0.0, 2.0, -1.0, 1.0 / 0.0}) {
+    o.ssor_omega = omega;
+    EXPECT_FALSE(o.IsValid(&error)) << omega;
+    EXPECT_NE(error.find("ssor_omega"), std::string::npos);
+  }
+  o.ssor_omega = 1.5;
+  EXPECT_TRUE(o.IsValid(&error));
+}
+
+TEST(PreconditionerOptions, TwoThreadsUseBlockJacobi) {
+  SolverOptions o;
+  EXPECT_EQ(o.effective_preconditioner(), PreconditionerType::kSsor);
+  o.threads = 2;
+  EXPECT_EQ(o.effective_preconditioner(), PreconditionerType::kBlockJacobi);
+}
+
+}  // namespace
+}  // namespace fabric::sim
