@@ -70,7 +70,9 @@ Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
   ds << l1, a.dot(d2), 0.0, b.dot(d2);
   const Eigen::Matrix2d f = ds * e.dm_inv;
   const double c = f(0, 0) + f(1, 1), s = f(1, 0) - f(0, 1);
-  const double r = std::hypot(c, s);
+  // sqrt, not hypot: both are of the order of the stretch, and hypot's overflow care costs
+  // as much as the rest of the rotation
+  const double r = std::sqrt(c * c + s * s);
   if (!(r > 0.0)) return fallback;
   Eigen::Matrix2d rot;
   rot << c / r, -s / r, s / r, c / r;
@@ -112,7 +114,7 @@ Eigen::Matrix3d MembraneGeometricStiffness(const MembraneElement& e, const Matri
   const Eigen::Vector3d voigt = elasticity * strain;
   // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form)
   const double a = voigt[0], b = voigt[2], c = voigt[1];
-  const double mean = 0.5 * (a + c), radius = std::hypot(0.5 * (a - c), b);
+  const double mean = 0.5 * (a + c), radius = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
   const double l1 = mean + radius, l2 = mean - radius;
   Eigen::Matrix2d stress;
   if (l2 >= 0.0) {

@@ -36,15 +36,9 @@ StepStatus Step(const Model& model, State& state) noexcept {
   ComputeForces(model, state, RotationUpdate::kRecompute);
   if (c.fingers) internal::ApplyFriction(model, state);
   // b = h (f0 + h ∂f/∂x v0) with the viscous forces -τ K v folded in: -(h τ + h²) K v0
+  // and the viscous forces -τ K v0 added to the reported force
   state.rhs = h * state.force;
-  internal::AddMembraneProduct(model, state, -state.membrane_coeff, state.v, state.rhs);
-  if (c.bending) internal::AddBendingProduct(model, -state.bending_coeff, state.v, state.rhs);
-  if (c.membrane_damping) {
-    internal::AddMembraneProduct(model, state, -model.material.damping.stretch, state.v, state.force);
-  }
-  if (c.bending_damping) {
-    internal::AddBendingProduct(model, -model.material.damping.bend, state.v, state.force);
-  }
+  internal::AddVelocityTerms(model, state);
 
   if (c.fingers) state.rhs += h * state.friction;
 

@@ -30,6 +30,28 @@ void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& 
   }
 }
 
+void AddVelocityTerms(const Model& model, State& state) noexcept {
+  const BlockPattern& p = model.pattern;
+  const ScalarCsr& kb = model.bending;
+  const bool bending = model.components.bending;
+  const double tau_m = model.components.membrane_damping ? model.material.damping.stretch : 0.0;
+  const double tau_b = model.components.bending_damping ? model.material.damping.bend : 0.0;
+  const Eigen::VectorXd& v = state.v;
+  for (int i = 0; i < model.num_vertices; ++i) {
+    Eigen::Vector3d km = Eigen::Vector3d::Zero();
+    for (int s = p.row_start[i]; s < p.row_start[i + 1]; ++s) {
+      km.noalias() += state.stiffness_blocks[s] * v.segment<3>(3 * p.col[s]);
+    }
+    state.rhs.segment<3>(3 * i) -= state.membrane_coeff * km;
+    state.force.segment<3>(3 * i) -= tau_m * km;
+    if (!bending) continue;
+    Eigen::Vector3d kbv = Eigen::Vector3d::Zero();
+    for (int s = kb.row_start[i]; s < kb.row_start[i + 1]; ++s) kbv += kb.value[s] * v.segment<3>(3 * kb.col[s]);
+    state.rhs.segment<3>(3 * i) -= state.bending_coeff * kbv;
+    state.force.segment<3>(3 * i) -= tau_b * kbv;
+  }
+}
+
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
                     Eigen::VectorXd& y) noexcept {
   for (int i = 0; i < model.num_vertices; ++i) {

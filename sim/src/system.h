@@ -9,6 +9,10 @@
 
 namespace fabric::sim::internal {
 
+// With K v0 computed once per row: rhs -= (h τ + h²) K v0 (membrane and bending), and
+// force -= τ K v0, the viscous force.
+void AddVelocityTerms(const Model& model, State& state) noexcept;
+
 // y = A x. x and y must not alias.
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
                     Eigen::VectorXd& y) noexcept;
