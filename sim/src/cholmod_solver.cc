@@ -13,7 +13,7 @@ namespace fabric::sim {
 struct CholmodSolver::Impl {
   struct Block {
     int i, j;           // block row <= block column
-    int membrane_slot;  // slot of (i, j) in the block pattern, or -1
+    int membrane_slot;  // stored block of (i, j), i <= j, or -1
     int bending_index;  // index of K_b(i, j) in model.bending, or -1
     int pos[9];         // value index of entry (3i + a, 3j + b), or -1 below the diagonal
   };
@@ -33,7 +33,7 @@ CholmodSolver::CholmodSolver(const Model& model) : impl_(std::make_unique<Impl>(
   for (int i = 0; i < nv; ++i) {
     for (int s = model.pattern.row_start[i]; s < model.pattern.row_start[i + 1]; ++s) {
       const int j = model.pattern.col[s];
-      if (i <= j) columns[j].emplace(i, std::make_pair(s, -1)).first->second.first = s;
+      if (i <= j) columns[j].emplace(i, std::make_pair(model.pattern.block[s], -1)).first->second.first = model.pattern.block[s];
     }
     if (model.components.bending) {
       for (int s = model.bending.row_start[i]; s < model.bending.row_start[i + 1]; ++s) {

@@ -26,13 +26,17 @@ void ComputeForces(const Model& model, State& state, RotationUpdate rotations, T
     if (tangent == Tangent::kWithGeometric) {
       geometric = MembraneGeometricStiffness(e, R, x, model.elasticity);
     }
-    // K is symmetric, so block (b, a) is the transpose of block (a, b): six products, not nine
+    // the upper triangle only: block (b, a) is the transpose of block (a, b)
     for (int a = 0; a < 3; ++a) {
       for (int b = a; b < 3; ++b) {
         Eigen::Matrix3d k = R * e.stiffness.block<2, 2>(2 * a, 2 * b) * R.transpose();
         k.diagonal().array() += geometric(a, b);
-        state.stiffness_blocks[e.slot[3 * a + b]] += k;
-        if (b != a) state.stiffness_blocks[e.slot[3 * b + a]] += k.transpose();
+        Eigen::Matrix3d& stored = state.stiffness_blocks[e.slot[3 * a + b]];
+        if (e.v[a] <= e.v[b]) {
+          stored += k;
+        } else {
+          stored += k.transpose();
+        }
       }
     }
   }

@@ -57,6 +57,18 @@ BlockPattern MakePattern(int nv, const std::vector<std::array<int, 3>>& triangle
       p.col.push_back(j);
     }
   }
+  // upper slots own a stored block, in order; lower slots share their mirror's
+  p.block.assign(p.col.size(), -1);
+  for (int i = 0; i < nv; ++i) {
+    for (int s = p.diag[i]; s < p.row_start[i + 1]; ++s) p.block[s] = p.num_stored++;
+  }
+  for (int i = 0; i < nv; ++i) {
+    for (int s = p.row_start[i]; s < p.diag[i]; ++s) {
+      const int j = p.col[s];
+      const auto begin = p.col.begin() + p.row_start[j], end = p.col.begin() + p.row_start[j + 1];
+      p.block[s] = p.block[std::lower_bound(begin, end, i) - p.col.begin()];
+    }
+  }
   return p;
 }
 
@@ -150,7 +162,7 @@ Result<Model> Compile(const SceneSpec& spec) {
   m.pattern = MakePattern(m.num_vertices, m.triangles);
   for (auto& el : m.elements) {
     for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b) el.slot[3 * a + b] = FindSlot(m.pattern, el.v[a], el.v[b]);
+      for (int b = 0; b < 3; ++b) el.slot[3 * a + b] = m.pattern.block[FindSlot(m.pattern, el.v[a], el.v[b])];
     }
   }
 

@@ -39,19 +39,13 @@ Eigen::Matrix3d FilterMatrix(const State& state, int i) {
 template <bool kLower>
 inline Eigen::Vector3d OffDiagonalRow(const Model& model, const State& state, const Eigen::VectorXd& x,
                                       int i) noexcept {
-  const BlockPattern& p = model.pattern;
-  const int begin = kLower ? p.row_start[i] : p.diag[i] + 1;
-  const int end = kLower ? p.diag[i] : p.row_start[i + 1];
-  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
-  for (int k = begin; k < end; ++k) membrane.noalias() += state.stiffness_blocks[k] * x.segment<3>(3 * p.col[k]);
-  Eigen::Vector3d sum = state.membrane_coeff * membrane;
+  Eigen::Vector3d sum =
+      state.membrane_coeff * (kLower ? MembraneLower(model, state, x, i) : MembraneUpper(model, state, x, i));
   if (model.components.bending) {
     const ScalarCsr& kb = model.bending;
     const int b = kLower ? kb.row_start[i] : kb.upper_begin[i];
     const int e = kLower ? kb.lower_end[i] : kb.row_start[i + 1];
-    Eigen::Vector3d bend = Eigen::Vector3d::Zero();
-    for (int k = b; k < e; ++k) bend += kb.value[k] * x.segment<3>(3 * kb.col[k]);
-    sum += state.bending_coeff * bend;
+    sum += state.bending_coeff * BendingTerms(kb, x, b, e);
   }
   return sum;
 }
@@ -89,7 +83,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   const double g_scale = (2.0 - omega) / omega;
   bool ok = true;
   for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Matrix3d a = state.membrane_coeff * state.stiffness_blocks[model.pattern.diag[i]];
+    Eigen::Matrix3d a = state.membrane_coeff * MembraneDiagonal(model, state, i);
     a.diagonal().array() += model.mass[i];
     if (model.components.bending) a.diagonal().array() += state.bending_coeff * model.bending.diag[i];
     const Eigen::Matrix3d s = FilterMatrix(state, i);

@@ -49,7 +49,7 @@ State MakeState(const Model& model) {
     const Eigen::Vector3d u = (e.p1.x() * d - e.p1.y() * d_perp) / d.squaredNorm();
     s.rotation[t] << u, n3.cross(u);
   }
-  s.stiffness_blocks.assign(model.pattern.num_blocks(), Eigen::Matrix3d::Zero());
+  s.stiffness_blocks.assign(model.pattern.num_stored, Eigen::Matrix3d::Zero());
   s.filter.assign(nv, FilterKind::kFree);
   s.filter_p.assign(nv, Eigen::Vector3d::Zero());
   s.filter_q.assign(nv, Eigen::Vector3d::Zero());

@@ -8,45 +8,29 @@ namespace fabric::sim::internal {
 
 void AddMembraneProduct(const Model& model, const State& state, double scale,
                         const Eigen::VectorXd& x, Eigen::VectorXd& y) noexcept {
-  const BlockPattern& p = model.pattern;
-  for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int s = p.row_start[i]; s < p.row_start[i + 1]; ++s) {
-      sum.noalias() += state.stiffness_blocks[s] * x.segment<3>(3 * p.col[s]);
-    }
-    y.segment<3>(3 * i) += scale * sum;
-  }
+  for (int i = 0; i < model.num_vertices; ++i) y.segment<3>(3 * i) += scale * MembraneRow(model, state, x, i);
 }
 
 void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& x,
                        Eigen::VectorXd& y) noexcept {
   const ScalarCsr& k = model.bending;
   for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
-      sum += k.value[s] * x.segment<3>(3 * k.col[s]);
-    }
-    y.segment<3>(3 * i) += scale * sum;
+    y.segment<3>(3 * i) += scale * BendingTerms(k, x, k.row_start[i], k.row_start[i + 1]);
   }
 }
 
 void AddVelocityTerms(const Model& model, State& state) noexcept {
-  const BlockPattern& p = model.pattern;
   const ScalarCsr& kb = model.bending;
   const bool bending = model.components.bending;
   const double tau_m = model.components.membrane_damping ? model.material.damping.stretch : 0.0;
   const double tau_b = model.components.bending_damping ? model.material.damping.bend : 0.0;
   const Eigen::VectorXd& v = state.v;
   for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Vector3d km = Eigen::Vector3d::Zero();
-    for (int s = p.row_start[i]; s < p.row_start[i + 1]; ++s) {
-      km.noalias() += state.stiffness_blocks[s] * v.segment<3>(3 * p.col[s]);
-    }
+    const Eigen::Vector3d km = MembraneRow(model, state, v, i);
     state.rhs.segment<3>(3 * i) -= state.membrane_coeff * km;
     state.force.segment<3>(3 * i) -= tau_m * km;
     if (!bending) continue;
-    Eigen::Vector3d kbv = Eigen::Vector3d::Zero();
-    for (int s = kb.row_start[i]; s < kb.row_start[i + 1]; ++s) kbv += kb.value[s] * v.segment<3>(3 * kb.col[s]);
+    const Eigen::Vector3d kbv = BendingTerms(kb, v, kb.row_start[i], kb.row_start[i + 1]);
     state.rhs.segment<3>(3 * i) -= state.bending_coeff * kbv;
     state.force.segment<3>(3 * i) -= tau_b * kbv;
   }
@@ -78,7 +62,7 @@ void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept {
 bool BuildBlockJacobi(const Model& model, State& state) noexcept {
   bool ok = true;
   for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Matrix3d d = state.membrane_coeff * state.stiffness_blocks[model.pattern.diag[i]];
+    Eigen::Matrix3d d = state.membrane_coeff * MembraneDiagonal(model, state, i);
     d.diagonal().array() += model.mass[i];
     if (model.components.bending) d.diagonal().array() += state.bending_coeff * model.bending.diag[i];
     // the diagonal block of an SPD matrix is SPD: its determinant and leading minors are positive

@@ -37,19 +37,54 @@ inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d
   return x;
 }
 
+// Σ term(k) for k in [begin, end) into two interleaved sums: a row's products are short, and
+// one running sum makes every addition wait for the one before (the loops were bound by that
+// latency, not by memory)
+template <typename Term>
+inline Eigen::Vector3d SumOfTerms(int begin, int end, Term&& term) noexcept {
+  Eigen::Vector3d even = Eigen::Vector3d::Zero(), odd = Eigen::Vector3d::Zero();
+  int k = begin;
+  for (; k + 1 < end; k += 2) {
+    even += term(k);
+    odd += term(k + 1);
+  }
+  if (k < end) even += term(k);
+  return even + odd;
+}
+
+// Row i of the membrane stiffness: its strictly lower part (stored transposed), its diagonal
+// block, its strictly upper part, and all of it, applied to x
+inline Eigen::Vector3d MembraneLower(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  const BlockPattern& p = model.pattern;
+  return SumOfTerms(p.row_start[i], p.diag[i], [&](int k) -> Eigen::Vector3d {
+    return state.stiffness_blocks[p.block[k]].transpose() * x.segment<3>(3 * p.col[k]);
+  });
+}
+inline Eigen::Vector3d MembraneUpper(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  const BlockPattern& p = model.pattern;
+  return SumOfTerms(p.diag[i] + 1, p.row_start[i + 1], [&](int k) -> Eigen::Vector3d {
+    return state.stiffness_blocks[p.block[k]] * x.segment<3>(3 * p.col[k]);
+  });
+}
+// Σ_k K_b(i, k) x_k over the slots [begin, end) of the bending matrix's row
+inline Eigen::Vector3d BendingTerms(const ScalarCsr& kb, const Eigen::VectorXd& x, int begin, int end) noexcept {
+  return SumOfTerms(begin, end, [&](int k) -> Eigen::Vector3d { return kb.value[k] * x.segment<3>(3 * kb.col[k]); });
+}
+inline const Eigen::Matrix3d& MembraneDiagonal(const Model& model, const State& state, int i) noexcept {
+  return state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
+}
+inline Eigen::Vector3d MembraneRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  return MembraneLower(model, state, x, i) + MembraneDiagonal(model, state, i) * x.segment<3>(3 * i) +
+         MembraneUpper(model, state, x, i);
+}
+
 // (A x)_i for one vertex row
 inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  const BlockPattern& p = model.pattern;
-  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
-  for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
-    membrane.noalias() += state.stiffness_blocks[k] * x.segment<3>(3 * p.col[k]);
-  }
+  const Eigen::Vector3d membrane = MembraneRow(model, state, x, i);
   Eigen::Vector3d y = model.mass[i] * x.segment<3>(3 * i) + state.membrane_coeff * membrane;
   if (model.components.bending) {
     const ScalarCsr& kb = model.bending;
-    Eigen::Vector3d bend = Eigen::Vector3d::Zero();
-    for (int k = kb.row_start[i]; k < kb.row_start[i + 1]; ++k) bend += kb.value[k] * x.segment<3>(3 * kb.col[k]);
-    y += state.bending_coeff * bend;
+    y += state.bending_coeff * BendingTerms(kb, x, kb.row_start[i], kb.row_start[i + 1]);
   }
   return y;
 }

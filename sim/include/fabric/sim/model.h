@@ -24,16 +24,20 @@ struct MembraneElement {
   Eigen::Matrix2d dm_inv;       // inverse of D_m = [p1, p2]
   double area = 0.0;            // rest area, m²
   Eigen::Matrix<double, 6, 6> stiffness;  // K = A B' C B, local 2D stiffness, N/m
-  std::array<int, 9> slot;      // block slot of vertex pair (a, b) at index 3 a + b
+  std::array<int, 9> slot;      // stored block of vertex pair (a, b) at index 3 a + b (the
+                                // block (v[a], v[b]) itself if v[a] <= v[b], else its transpose)
 };
 
-// CSR pattern of 3x3 blocks, both triangles stored so a matrix-vector product needs no
-// transposes. Row i lists its columns in increasing order.
+// CSR pattern of 3x3 blocks. Row i lists its columns in increasing order (its slots); the
+// matrix is symmetric, so only the upper triangle (j >= i) is stored, in row order, and a slot
+// left of its row's diagonal (j < i) reads its stored block transposed: half the memory a
+// product streams.
 struct BlockPattern {
   std::vector<int> row_start;  // (nv + 1)
-  std::vector<int> col;        // (nblocks)
+  std::vector<int> col;        // (nslots)
   std::vector<int> diag;       // slot of block (i, i)   (nv)
-  int num_blocks() const { return static_cast<int>(col.size()); }
+  std::vector<int> block;      // stored block of each slot   (nslots)
+  int num_stored = 0;          // stored (upper) blocks
 };
 
 // A scalar sparse symmetric matrix in CSR form, applied to each coordinate alike (K ⊗ I3).

@@ -78,7 +78,8 @@ struct State {
   Eigen::VectorXd residual_full;  // A dv - b after the solve, N·s      (3 nv)
   Eigen::VectorXd reaction;  // force each constraint exerts on the cloth, N (3 nv; 0 if free)
   std::vector<Eigen::Matrix<double, 3, 2>> rotation;  // per-triangle rotation R (3x2)  (nt)
-  std::vector<Eigen::Matrix3d> stiffness_blocks;  // membrane R K R' blocks, N/m   (nblocks)
+  std::vector<Eigen::Matrix3d> stiffness_blocks;  // membrane R K R' blocks, N/m, upper triangle
+                                                  // (model.pattern.num_stored)
   double membrane_coeff = 0.0;  // h τ_m + h²: scale of the membrane blocks in A
   double bending_coeff = 0.0;   // h τ_b + h²: scale of K_b in A
 
