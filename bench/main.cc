@@ -26,7 +26,7 @@ const char* const kUsage =
     "  --out DIR        results folder (default bench-out)\n"
     "  --steps N        timed steps per configuration (mode default otherwise)\n"
     "  --size N         one grid size only (scaling, work)\n"
-    "  --threads N      solver threads (only 1 until sim::SolverOptions has a threads option)\n"
+    "  --threads N      solver threads, 1 or 2 (2: block-Jacobi PCG split over a second core)\n"
     "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-4)\n"
     "  --peers-dir DIR  prebuilt peer programs (peers mode)\n"
     "  --no-progress    no progress bar on stderr\n"

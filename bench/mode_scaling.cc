@@ -22,6 +22,17 @@ const char* const kScalingHelp =
     "  size (default 1500, 1000 at 128²), after 500 untimed steps. --size N: that grid only.\n"
     "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md.\n";
 
+namespace {
+
+// the default preconditioner at this thread count
+std::string PreconditionerName(int threads) {
+  sim::SolverOptions solver;
+  solver.threads = threads;
+  return sim::ToString(solver.effective_preconditioner());
+}
+
+}  // namespace
+
 int RunScaling(const BenchOptions& options, const std::string& command) {
   std::vector<int> sizes = options.quick ? std::vector<int>{16, 32} : std::vector<int>{16, 32, 64, 128};
   if (options.size > 0) sizes = {options.size};
@@ -136,7 +147,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               "2 ms/2 ms), edges x- and y- pinned, an 8 mm fingertip pressing 1 cm below the plane and stroking "
               "along the warp; steps timed from t = " + Fixed(warmup * 1e-3, 1) + " s (in contact), dt 1 ms, "
               "PCG tolerance " + CsvNumber(options.tolerance) + ", at most 100 iterations, warm start. Threads: " + std::to_string(options.threads) +
-              (SolverHasThreads() ? "." : " (sim::SolverOptions has no threads option yet: single thread only).") +
+              " (preconditioner: " + PreconditionerName(options.threads) + ")." +
               " Each step is timed alone (steady_clock); the split comes from a second pass that times "
               "ComputeForces and a replay of the step's PCG solve on copies of the state. Heap per vertex: the "
               "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "

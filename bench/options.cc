@@ -12,35 +12,12 @@
 #include "run.h"  // fabric::tools::Percentile
 
 namespace fabric::bench {
-namespace {
-
-template <typename S>
-concept HasThreads = requires(S s) { s.threads = 1; };
-template <typename S>
-concept HasNumThreads = requires(S s) { s.num_threads = 1; };
-
-}  // namespace
-
-bool SolverHasThreads() { return HasThreads<sim::SolverOptions> || HasNumThreads<sim::SolverOptions>; }
-
-// a template, so the branches naming fields SolverOptions lacks are discarded, not compiled
-template <typename S>
-Status ApplyThreadsTo(S& solver, int threads) {
-  if constexpr (HasThreads<S>) {
-    solver.threads = threads;
-    return Status::Ok();
-  } else if constexpr (HasNumThreads<S>) {
-    solver.num_threads = threads;
-    return Status::Ok();
-  } else {
-    (void)solver;
-    if (threads == 1) return Status::Ok();
-    return Error{"--threads " + std::to_string(threads) +
-                 ": sim::SolverOptions has no threads option yet; the solver runs on one thread"};
-  }
+Status ApplyThreads(sim::SolverOptions& solver, int threads) {
+  solver.threads = threads;
+  std::string error;
+  if (!solver.IsValid(&error)) return Error{"--threads " + std::to_string(threads) + ": " + error};
+  return Status::Ok();
 }
-
-Status ApplyThreads(sim::SolverOptions& solver, int threads) { return ApplyThreadsTo(solver, threads); }
 
 Result<BenchOptions> ParseOptions(int argc, char** argv) {
   BenchOptions o;

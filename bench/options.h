@@ -16,7 +16,7 @@ struct BenchOptions {
   bool progress = true;    // progress bar on stderr
   bool help = false;
   std::string out = "bench-out";  // results folder (CSV, SVG, a Markdown fragment per mode)
-  int threads = 1;         // solver threads, passed through when SolverOptions has a threads field
+  int threads = 1;         // solver threads (2: the PCG uses block Jacobi on a second core)
   double tolerance = 1e-4;  // PCG relative tolerance of the timing scenes (figure8-press.json's)
   long steps = 0;          // timed steps per configuration; 0: the mode's default
   int size = 0;            // one grid size only (scaling, work); 0: the mode's sizes
@@ -26,10 +26,8 @@ struct BenchOptions {
 
 Result<BenchOptions> ParseOptions(int argc, char** argv);
 
-// Sets the solver's thread count. SolverOptions has no threads field yet: then only 1 is
-// accepted, and a request for more fails with a message (never silently single-threaded).
+// Sets the solver's thread count (1 or 2; anything else fails with the solver's message).
 Status ApplyThreads(sim::SolverOptions& solver, int threads);
-bool SolverHasThreads();
 
 struct TimeStats {
   long samples = 0;

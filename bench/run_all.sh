@@ -58,6 +58,8 @@ run_mode() {
   fi
 }
 run_mode scaling
+# the two-thread solve at 64² (the issue's both-cores target), in its own folder
+$bin scaling $quick --threads 2 --size 64 --out "$out/threads2" || echo "run_all: two-thread scaling failed"
 run_mode trimming
 run_mode peers --peers-src "$peers_src"
 run_mode accuracy
@@ -119,7 +121,11 @@ targets() {
     awk -F, 'NR > 1 && $1 == "Bullet impl-cg (float)" && $4 == "yes" {
       printf "| >= 20x faster per step than Bullet impl-cg at N = %s (hang scene) | %.1fx | %s |\n", $2, $10, ($10 >= 20 ? "yes" : "no") }' "$pe"
   fi
-  echo "| 64² at 1 kHz for 60 s on both cores | not measured here: the solver has no threads option yet, and the 60 s haptic loop is the client's benchmark | – |"
+  local t2=$out/threads2/scaling.csv
+  if [ -f "$t2" ]; then
+    awk -F, 'NR > 1 && $1 == 64 {
+      printf "| 64² at 1 kHz on both cores (p99.9 < 1 ms) | two threads: median %.2f ms, p99.9 %.2f ms a step ([threads2/](perf/threads2/)); the 60 s haptic loop (bench/client/haptic_loop_bench.sh) is not run when a step alone misses 1 ms | %s |\n", $6 / 1000, $8 / 1000, ($8 < 1000 ? "step fits" : "no") }' "$t2"
+  fi
   echo "| memory per vertex and flops per step against the paper's model, with instruction counts | see the last section | reported |"
 }
 mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)

@@ -36,10 +36,12 @@ TEST(Options, RejectsBadInput) {
   }
 }
 
-TEST(Options, ThreadsBeyondOneFailUnlessTheSolverHasThem) {
+TEST(Options, ThreadsAreOneOrTwo) {
   sim::SolverOptions solver;
   EXPECT_TRUE(ApplyThreads(solver, 1).ok());
-  EXPECT_EQ(ApplyThreads(solver, 2).ok(), SolverHasThreads());
+  EXPECT_TRUE(ApplyThreads(solver, 2).ok());
+  EXPECT_EQ(solver.threads, 2);
+  EXPECT_FALSE(ApplyThreads(solver, 3).ok());
 }
 
 }  // namespace
