@@ -33,7 +33,6 @@ State MakeState(const Model& model) {
   s.dv = Eigen::VectorXd::Zero(n);
   s.force = Eigen::VectorXd::Zero(n);
   s.rhs = Eigen::VectorXd::Zero(n);
-  s.residual_full = Eigen::VectorXd::Zero(n);
   s.reaction = Eigen::VectorXd::Zero(n);
   // the rest frame of each triangle is its material frame: R = [u v]
   s.rotation.resize(model.num_triangles);

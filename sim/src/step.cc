@@ -81,13 +81,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   }
 
   // constraint reactions: λ = (I - S)(A dv - b), the force is λ / h
-  if (c.pins || c.fingers) {
-    internal::MultiplySystem(model, state, state.dv, state.residual_full);
-    state.residual_full -= state.rhs;
-    state.reaction = state.residual_full;
-    internal::ApplyComplementFilter(state, state.reaction);
-    state.reaction /= h;
-  }
+  if (c.pins || c.fingers) internal::ComputeReactions(model, state);
   if (c.fingers) internal::FinishContacts(model, state);
 
   // velocity and position update

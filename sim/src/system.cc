@@ -36,6 +36,18 @@ void AddVelocityTerms(const Model& model, State& state) noexcept {
   }
 }
 
+void ComputeReactions(const Model& model, State& state) noexcept {
+  const double inv_h = 1.0 / model.dt;
+  for (int i = 0; i < model.num_vertices; ++i) {
+    if (state.filter[i] == FilterKind::kFree) {
+      state.reaction.segment<3>(3 * i).setZero();
+      continue;
+    }
+    const Eigen::Vector3d residual = SystemRow(model, state, state.dv, i) - state.rhs.segment<3>(3 * i);
+    state.reaction.segment<3>(3 * i) = inv_h * (residual - Filtered(state, i, residual));
+  }
+}
+
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
                     Eigen::VectorXd& y) noexcept {
   for (int i = 0; i < model.num_vertices; ++i) {

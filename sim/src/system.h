@@ -13,6 +13,10 @@ namespace fabric::sim::internal {
 // force -= τ K v0, the viscous force.
 void AddVelocityTerms(const Model& model, State& state) noexcept;
 
+// state.reaction = (I - S)(A dv - b) / h, the force each constraint exerts on the cloth; only
+// constrained vertices have a row to compute
+void ComputeReactions(const Model& model, State& state) noexcept;
+
 // y = A x. x and y must not alias.
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
                     Eigen::VectorXd& y) noexcept;

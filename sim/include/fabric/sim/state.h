@@ -75,7 +75,6 @@ struct State {
   // per-step scratch and results
   Eigen::VectorXd force;   // total force at the start of the step, N   (3 nv)
   Eigen::VectorXd rhs;     // b of A dv = b, N·s                         (3 nv)
-  Eigen::VectorXd residual_full;  // A dv - b after the solve, N·s      (3 nv)
   Eigen::VectorXd reaction;  // force each constraint exerts on the cloth, N (3 nv; 0 if free)
   std::vector<Eigen::Matrix<double, 3, 2>> rotation;  // per-triangle rotation R (3x2)  (nt)
   std::vector<Eigen::Matrix3d> stiffness_blocks;  // membrane R K R' blocks, N/m, upper triangle
