@@ -18,14 +18,13 @@ void ComputeForces(const Model& model, State& state, RotationUpdate rotations, T
       state.rotation[t] = PolarRotation(e, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), state.rotation[t]);
     }
     const Matrix32d& R = state.rotation[t];
-    // f = -R K (R'x - p), scattered
-    const Vector9d f = MembraneForce(e, R, x);
+    // f = -R K (R'x - p), scattered, and the geometric stiffness from the same stress
+    Vector9d f;
+    Eigen::Matrix3d geometric = Eigen::Matrix3d::Zero();
+    MembraneForceAndGeometric(e, R, x, model.elasticity, f,
+                              tangent == Tangent::kWithGeometric ? &geometric : nullptr);
     for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * e.v[k]) += f.segment<3>(3 * k);
     // stiffness blocks R K_ab R' (+ the geometric stiffness) into their preallocated slots
-    Eigen::Matrix3d geometric = Eigen::Matrix3d::Zero();
-    if (tangent == Tangent::kWithGeometric) {
-      geometric = MembraneGeometricStiffness(e, R, x, model.elasticity);
-    }
     // the upper triangle only: block (b, a) is the transpose of block (a, b)
     for (int a = 0; a < 3; ++a) {
       for (int b = a; b < 3; ++b) {

@@ -15,6 +15,30 @@ Eigen::Matrix<double, 6, 1> LocalDisplacement(const MembraneElement& e, const Ma
   return u;
 }
 
+// K_g's scalars A g' σ⁺ g from the co-rotated stress in Voigt form (σ11, σ22, σ12)
+Eigen::Matrix3d GeometricFromStress(const MembraneElement& e, const Eigen::Vector3d& voigt) noexcept {
+  // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form)
+  const double a = voigt[0], b = voigt[2], c = voigt[1];
+  const double mean = 0.5 * (a + c), radius = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  const double l1 = mean + radius, l2 = mean - radius;
+  Eigen::Matrix2d stress;
+  if (l2 >= 0.0) {
+    stress << a, b, b, c;
+  } else if (l1 <= 0.0) {
+    return Eigen::Matrix3d::Zero();
+  } else {
+    // only l1 > 0 survives: l1 v v' with v its unit eigenvector
+    Eigen::Vector2d v = std::abs(b) > 1e-300 ? Eigen::Vector2d(b, l1 - a) : (a >= c ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
+    v.normalize();
+    stress = l1 * v * v.transpose();
+  }
+  Eigen::Matrix<double, 2, 3> g;
+  g.col(1) = e.dm_inv.row(0).transpose();
+  g.col(2) = e.dm_inv.row(1).transpose();
+  g.col(0) = -(g.col(1) + g.col(2));
+  return e.area * g.transpose() * stress * g;
+}
+
 }  // namespace
 
 Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1,
@@ -111,27 +135,28 @@ Eigen::Matrix3d MembraneGeometricStiffness(const MembraneElement& e, const Matri
   ds << x.segment<3>(3) - x.segment<3>(0), x.segment<3>(6) - x.segment<3>(0);
   const Eigen::Matrix2d s = R.transpose() * ds * e.dm_inv;
   const Eigen::Vector3d strain(s(0, 0) - 1.0, s(1, 1) - 1.0, s(0, 1) + s(1, 0));
-  const Eigen::Vector3d voigt = elasticity * strain;
-  // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form)
-  const double a = voigt[0], b = voigt[2], c = voigt[1];
-  const double mean = 0.5 * (a + c), radius = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-  const double l1 = mean + radius, l2 = mean - radius;
-  Eigen::Matrix2d stress;
-  if (l2 >= 0.0) {
-    stress << a, b, b, c;
-  } else if (l1 <= 0.0) {
-    return Eigen::Matrix3d::Zero();
-  } else {
-    // only l1 > 0 survives: l1 v v' with v its unit eigenvector
-    Eigen::Vector2d v = std::abs(b) > 1e-300 ? Eigen::Vector2d(b, l1 - a) : (a >= c ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
-    v.normalize();
-    stress = l1 * v * v.transpose();
+  return GeometricFromStress(e, elasticity * strain);
+}
+
+void MembraneForceAndGeometric(const MembraneElement& e, const Matrix32d& R, const Vector9d& x,
+                               const Eigen::Matrix3d& elasticity, Vector9d& force,
+                               Eigen::Matrix3d* geometric) noexcept {
+  const Eigen::Matrix<double, 6, 1> u = LocalDisplacement(e, R, x);
+  const Eigen::Vector2d g1 = e.dm_inv.row(0).transpose(), g2 = e.dm_inv.row(1).transpose();
+  const Eigen::Vector2d g[3] = {-(g1 + g2), g1, g2};
+  // ε = B u (u_0 = 0)
+  Eigen::Vector3d strain = Eigen::Vector3d::Zero();
+  for (int k = 1; k < 3; ++k) {
+    const Eigen::Vector2d uk = u.segment<2>(2 * k);
+    strain += Eigen::Vector3d(g[k].x() * uk.x(), g[k].y() * uk.y(), g[k].y() * uk.x() + g[k].x() * uk.y());
   }
-  Eigen::Matrix<double, 2, 3> g;
-  g.col(1) = e.dm_inv.row(0).transpose();
-  g.col(2) = e.dm_inv.row(1).transpose();
-  g.col(0) = -(g.col(1) + g.col(2));
-  return e.area * g.transpose() * stress * g;
+  const Eigen::Vector3d sigma = elasticity * strain;
+  // f_k = -A R B_k' σ
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d local(g[k].x() * sigma[0] + g[k].y() * sigma[2], g[k].y() * sigma[1] + g[k].x() * sigma[2]);
+    force.segment<3>(3 * k) = -e.area * (R * local);
+  }
+  if (geometric) *geometric = GeometricFromStress(e, sigma);
 }
 
 }  // namespace fabric::sim

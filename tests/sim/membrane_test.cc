@@ -187,3 +187,33 @@ TEST(Membrane, UniformStretchPatchReproducesTheExactStress) {
 
 }  // namespace
 }  // namespace fabric::sim
+
+namespace fabric::sim {
+namespace {
+
+TEST(Membrane, OnePassForceAndGeometricStiffnessEqualTheSeparateFunctions) {
+  // the step's fused kernel against the reference implementations the gradient tests check
+  std::mt19937 rng(11);
+  const Eigen::Matrix3d c = testing::ClothMaterial().ElasticityTensor();
+  for (const Triangle& t : RestTriangles()) {
+    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d(1.0, 0.3, 0.0), c);
+    ASSERT_TRUE(e.ok());
+    for (double amount : {0.01, 0.2}) {
+      const Vector9d x = Deform(Stack(t), amount, rng);
+      const Matrix32d r = Rot(*e, x);
+      Vector9d f;
+      Eigen::Matrix3d g;
+      MembraneForceAndGeometric(*e, r, x, c, f, &g);
+      const Vector9d f_ref = MembraneForce(*e, r, x);
+      const Eigen::Matrix3d g_ref = MembraneGeometricStiffness(*e, r, x, c);
+      EXPECT_LT((f - f_ref).norm(), 1e-12 * f_ref.norm());
+      EXPECT_LT((g - g_ref).norm(), 1e-12 * (g_ref.norm() + 1e-30));
+      Vector9d f_only;
+      MembraneForceAndGeometric(*e, r, x, c, f_only, nullptr);
+      EXPECT_EQ(f_only, f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fabric::sim

@@ -43,4 +43,11 @@ Eigen::Matrix3d MembraneGeometricStiffness(const MembraneElement& e, const Matri
                                            const Vector9d& x,
                                            const Eigen::Matrix3d& elasticity) noexcept;
 
+// MembraneForce and (when `geometric` is given) MembraneGeometricStiffness in one pass, as the
+// step needs them: the co-rotated strain ε = B u is formed once and gives both the stress
+// σ = C ε, the force f = -R̄ A B' σ (the same as -R̄ K u) and the geometric term.
+void MembraneForceAndGeometric(const MembraneElement& e, const Matrix32d& R, const Vector9d& x,
+                               const Eigen::Matrix3d& elasticity, Vector9d& force,
+                               Eigen::Matrix3d* geometric) noexcept;
+
 }  // namespace fabric::sim
