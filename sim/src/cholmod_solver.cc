@@ -88,19 +88,6 @@ CholmodSolver::~CholmodSolver() {
 
 bool CholmodSolver::Solve(const Model& model, State& state) {
   Impl& im = *impl_;
-  auto filter_matrix = [&](int v) -> Eigen::Matrix3d {
-    Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
-    switch (state.filter[v]) {
-      case FilterKind::kFree: break;
-      case FilterKind::kOneAxis: s -= state.filter_p[v] * state.filter_p[v].transpose(); break;
-      case FilterKind::kTwoAxes:
-        s -= state.filter_p[v] * state.filter_p[v].transpose() +
-             state.filter_q[v] * state.filter_q[v].transpose();
-        break;
-      case FilterKind::kFixed: s.setZero(); break;
-    }
-    return s;
-  };
   // values of S A S + (I - S)
   auto* values = static_cast<double*>(im.matrix->x);
   for (const auto& blk : im.blocks) {
@@ -110,7 +97,7 @@ bool CholmodSolver::Solve(const Model& model, State& state) {
       a.diagonal().array() += state.bending_coeff * model.bending.value[blk.bending_index];
     }
     if (blk.i == blk.j) a.diagonal().array() += model.mass[blk.i];
-    const Eigen::Matrix3d si = filter_matrix(blk.i), sj = filter_matrix(blk.j);
+    const Eigen::Matrix3d si = internal::FilterMatrix(state, blk.i), sj = internal::FilterMatrix(state, blk.j);
     Eigen::Matrix3d f = si * a * sj;
     if (blk.i == blk.j) f += Eigen::Matrix3d::Identity() - si;
     for (int k = 0; k < 9; ++k) {

@@ -23,18 +23,6 @@
 namespace fabric::sim::internal {
 namespace {
 
-Eigen::Matrix3d FilterMatrix(const State& state, int i) {
-  switch (state.filter[i]) {
-    case FilterKind::kFree: return Eigen::Matrix3d::Identity();
-    case FilterKind::kOneAxis: return Eigen::Matrix3d::Identity() - state.filter_p[i] * state.filter_p[i].transpose();
-    case FilterKind::kTwoAxes:
-      return Eigen::Matrix3d::Identity() - state.filter_p[i] * state.filter_p[i].transpose() -
-             state.filter_q[i] * state.filter_q[i].transpose();
-    case FilterKind::kFixed: return Eigen::Matrix3d::Zero();
-  }
-  return Eigen::Matrix3d::Identity();
-}
-
 // Σ_{j<i} A_ij x_j (lower) or Σ_{j>i} A_ij x_j (upper), without the mass (diagonal only)
 template <bool kLower>
 inline Eigen::Vector3d OffDiagonalRow(const Model& model, const State& state, const Eigen::VectorXd& x,

@@ -82,6 +82,19 @@ inline Eigen::Vector3d MembraneRow(const Model& model, const State& state, const
          MembraneUpper(model, state, x, i);
 }
 
+// S of one vertex as a matrix
+inline Eigen::Matrix3d FilterMatrix(const State& state, int i) noexcept {
+  switch (state.filter[i]) {
+    case FilterKind::kFree: return Eigen::Matrix3d::Identity();
+    case FilterKind::kOneAxis: return Eigen::Matrix3d::Identity() - state.filter_p[i] * state.filter_p[i].transpose();
+    case FilterKind::kTwoAxes:
+      return Eigen::Matrix3d::Identity() - state.filter_p[i] * state.filter_p[i].transpose() -
+             state.filter_q[i] * state.filter_q[i].transpose();
+    case FilterKind::kFixed: return Eigen::Matrix3d::Zero();
+  }
+  return Eigen::Matrix3d::Identity();
+}
+
 // (A x)_i for one vertex row
 inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
   const Eigen::Vector3d membrane = MembraneRow(model, state, x, i);
