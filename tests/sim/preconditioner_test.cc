@@ -72,7 +72,7 @@ TEST_P(Preconditioner, SsorAndBlockJacobiAgreeWithCholmodThroughContact) {
   EXPECT_LT(ssor.iterations, jacobi.iterations);
 }
 
-INSTANTIATE_TEST_SUITE_P(Omegas, Preconditioner, ::testing::Values(0.7, 1.0, 1.3));
+INSTANTIATE_TEST_SUITE_P(Omegas, Preconditioner, ::testing::Values(0.7, 1.0, 1.5));
 
 TEST(PreconditionerOptions, RelaxationOutsideTheOpenIntervalIsRefused) {
   SolverOptions o;

@@ -63,6 +63,8 @@ TEST(Step, FlagsASolveThatHitsTheIterationCap) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial());
   testing::PinEdges(spec, {GridEdge::kYPlus});
   spec.solver.max_iterations = 2;
+  spec.solver.tolerance = 1e-12;  // out of reach in two iterations, whatever the preconditioner
+  spec.solver.velocity_tolerance = 0.0;
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);
   Step(m, s);

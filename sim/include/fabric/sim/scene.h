@@ -43,7 +43,10 @@ struct SolverOptions {
   int threads = 1;  // 1, or 2: the PCG's loops split over a persistent second thread
   LinearSolverType linear_solver = LinearSolverType::kPcg;
   PreconditionerType preconditioner = PreconditionerType::kSsor;
-  double ssor_omega = 1.0;  // relaxation factor of the SSOR preconditioner, 0 < ω < 2
+  // relaxation factor of the SSOR preconditioner, 0 < ω < 2. 1.5 measured best over the
+  // figure-8 scene at 32² to 128² (PCG iterations against ω = 1: 24 vs 26 at equal or lower
+  // error, 29 vs 39, 52 vs 83)
+  double ssor_omega = 1.5;
 
   bool IsValid(std::string* error) const;
   // the preconditioner the PCG really uses: SSOR is sequential, two threads use block Jacobi
