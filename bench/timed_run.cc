@@ -56,11 +56,7 @@ SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, lo
     sim::ComputeForces(model, scratch, sim::RotationUpdate::kRecompute);
     const auto u1 = Clock::now();
     // the step
-    if (model.solver.warm_start) {
-      warm = state.dv;
-    } else {
-      warm.setZero();
-    }
+    sim::PredictVelocityChange(model, state, warm);
     const auto s0 = Clock::now();
     const sim::StepStatus status = sim::Step(model, state);
     const auto s1 = Clock::now();

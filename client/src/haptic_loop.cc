@@ -194,6 +194,7 @@ void HapticLoop::Recover() noexcept {
   }
   state_.v.setZero();
   state_.dv.setZero();
+  state_.dv_before.setZero();
   state_.reaction.setZero();
   for (int k = 0; k < kNumFingers; ++k) cloth_force_[k].setZero();
 }

@@ -31,6 +31,7 @@ State MakeState(const Model& model) {
   for (int i = 0; i < nv; ++i) s.x.segment<3>(3 * i) = model.rest_positions[i];
   s.v = Eigen::VectorXd::Zero(n);
   s.dv = Eigen::VectorXd::Zero(n);
+  s.dv_before = Eigen::VectorXd::Zero(n);
   s.force = Eigen::VectorXd::Zero(n);
   s.rhs = Eigen::VectorXd::Zero(n);
   s.reaction = Eigen::VectorXd::Zero(n);

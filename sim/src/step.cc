@@ -15,6 +15,14 @@ void ResetFilterToPins(const Model& model, State& state) noexcept {
   state.z.setZero();
 }
 
+void PredictVelocityChange(const Model& model, const State& state, Eigen::VectorXd& guess) noexcept {
+  if (model.solver.warm_start) {
+    guess = 2.0 * state.dv - state.dv_before;
+  } else {
+    guess.setZero();
+  }
+}
+
 namespace {
 
 bool AllFinite(const Eigen::VectorXd& v) noexcept { return v.allFinite(); }
@@ -47,7 +55,8 @@ StepStatus Step(const Model& model, State& state) noexcept {
   if (c.fingers) internal::ApplyContactFilter(model, state);
 
   // solve A dv = b under the filter
-  if (!model.solver.warm_start) state.dv.setZero();
+  PredictVelocityChange(model, state, state.dv_before);
+  state.dv.swap(state.dv_before);  // dv: the guess; dv_before: the last step's change
   StepStatus status = StepStatus::kOk;
   const bool definite = internal::BuildPreconditioner(model, state);
   if (!definite || !AllFinite(state.rhs)) {
@@ -74,6 +83,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   if (Rejected(status)) {
     // reject: positions and velocities stay as they were, the warm start is dropped
     state.dv.setZero();
+    state.dv_before.setZero();
     state.reaction.setZero();
     state.last_status = status;
     ++state.rejected_steps;

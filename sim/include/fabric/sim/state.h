@@ -71,6 +71,7 @@ struct State {
   Eigen::VectorXd x;   // positions, m            (3 nv)
   Eigen::VectorXd v;   // velocities, m/s          (3 nv)
   Eigen::VectorXd dv;  // last velocity change (the warm start of the next solve)   (3 nv)
+  Eigen::VectorXd dv_before;  // the velocity change of the step before (for the warm start)
 
   // per-step scratch and results
   Eigen::VectorXd force;   // total force at the start of the step, N   (3 nv)
