@@ -16,8 +16,6 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
-
 #include "system.h"
 
 namespace fabric::sim::internal {
@@ -64,6 +62,22 @@ double GNorm2(const State& state, const Eigen::VectorXd& x) noexcept {
   return d;
 }
 
+// The inverse of a symmetric 3x3 matrix by cofactors, false unless it is positive definite
+// (Sylvester: the leading minors are positive) and finite
+bool InvertSpd(const Eigen::Matrix3d& m, Eigen::Matrix3d& inverse) noexcept {
+  const double c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+  const double c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
+  const double c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+  const double det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+  const double minor2 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+  if (!(m(0, 0) > 0.0) || !(minor2 > 0.0) || !(det > 0.0) || !std::isfinite(det)) return false;
+  const double c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
+  const double c12 = m(0, 2) * m(0, 1) - m(0, 0) * m(1, 2);
+  inverse << c00, c01, c02, c01, c11, c12, c02, c12, minor2;
+  inverse /= det;
+  return inverse.allFinite();
+}
+
 }  // namespace
 
 bool BuildSsor(const Model& model, State& state) noexcept {
@@ -74,17 +88,18 @@ bool BuildSsor(const Model& model, State& state) noexcept {
     Eigen::Matrix3d a = state.membrane_coeff * MembraneDiagonal(model, state, i);
     a.diagonal().array() += model.mass[i];
     if (model.components.bending) a.diagonal().array() += state.bending_coeff * model.bending.diag[i];
-    const Eigen::Matrix3d s = FilterMatrix(state, i);
-    const Eigen::Matrix3d sas = s * a * s;
-    const Eigen::Matrix3d d_hat = sas + (Eigen::Matrix3d::Identity() - s);
-    const Eigen::LLT<Eigen::Matrix3d> llt(d_hat);
-    if (llt.info() != Eigen::Success || !d_hat.allFinite()) {
+    // S A S + (I - S) and its inverse; a free vertex (most of them) has S = I
+    const bool free = state.filter[i] == FilterKind::kFree;
+    const Eigen::Matrix3d s = free ? Eigen::Matrix3d::Identity() : FilterMatrix(state, i);
+    const Eigen::Matrix3d sas = free ? a : Eigen::Matrix3d(s * a * s);
+    Eigen::Matrix3d inverse;
+    if (!InvertSpd(free ? sas : Eigen::Matrix3d(sas + (Eigen::Matrix3d::Identity() - s)), inverse)) {
       ok = false;
       state.precond[i].setZero();
       state.diag_block[i].setZero();
       continue;
     }
-    state.precond[i] = omega * llt.solve(s);
+    state.precond[i] = free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s);
     state.diag_block[i] = g_scale * sas;
   }
   return ok;
