@@ -114,14 +114,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state) noexcept {
   const int nv = model.num_vertices;
 
   // prescribed part (I - S) z, and b' = S (b - A (I - S) z), the residual of a zero guess
-  q = state.z;
-  ApplyComplementFilter(state, q);
-  const bool prescribed = q.squaredNorm() > 0.0;
-  for (int i = 0; i < nv; ++i) {
-    Eigen::Vector3d bi = state.rhs.segment<3>(3 * i);
-    if (prescribed) bi -= SystemRow(model, state, q, i);
-    t.segment<3>(3 * i) = Filtered(state, i, bi);
-  }
+  ZeroGuessResidual(model, state, q, t);
   // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
   ForwardSweep(model, state, t, nullptr, r);
   const double delta0 = GNorm2(state, r);

@@ -71,6 +71,32 @@ void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept {
   }
 }
 
+void ZeroGuessResidual(const Model& model, const State& state, Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept {
+  q = state.z;
+  ApplyComplementFilter(state, q);
+  b = state.rhs;
+  const BlockPattern& p = model.pattern;
+  const ScalarCsr& kb = model.bending;
+  for (int j = 0; j < model.num_vertices; ++j) {
+    if (state.filter[j] == FilterKind::kFree) continue;
+    const Eigen::Vector3d qj = q.segment<3>(3 * j);
+    if (qj.isZero(0.0)) continue;
+    // column j of the symmetric A: A_ij is the stored block of (i, j) if i <= j, its
+    // transpose if i > j
+    b.segment<3>(3 * j) -= model.mass[j] * qj;
+    for (int k = p.row_start[j]; k < p.row_start[j + 1]; ++k) {
+      const int i = p.col[k];
+      const Eigen::Matrix3d& stored = state.stiffness_blocks[p.block[k]];
+      b.segment<3>(3 * i) -= state.membrane_coeff * (i <= j ? Eigen::Vector3d(stored * qj) : Eigen::Vector3d(stored.transpose() * qj));
+    }
+    if (!model.components.bending) continue;
+    for (int k = kb.row_start[j]; k < kb.row_start[j + 1]; ++k) {
+      b.segment<3>(3 * kb.col[k]) -= (state.bending_coeff * kb.value[k]) * qj;
+    }
+  }
+  ApplyFilter(state, b);
+}
+
 bool BuildBlockJacobi(const Model& model, State& state) noexcept {
   bool ok = true;
   for (int i = 0; i < model.num_vertices; ++i) {
@@ -118,18 +144,11 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state) noexcept {
   // the tolerance is relative to the residual of a zero guess, S (b - A (I - S) z), as in
   // Baraff & Witkin: a good warm start then needs few iterations instead of having to shrink
   // its own small residual by the same factor
-  q = state.z;
-  ApplyComplementFilter(state, q);
-  const bool prescribed = q.squaredNorm() > 0.0;
-  // δ0 = (S b')' P (S b'), b' = b - A (I - S) z;  dv = S y0 + (I - S) z
+  ZeroGuessResidual(model, state, q, s);
+  // δ0 = b'' P b';  dv = S y0 + (I - S) z
   ParallelFor(state, nv, [&](int begin, int end, int part) {
     double d = 0.0;
-    for (int i = begin; i < end; ++i) {
-      Eigen::Vector3d bi = state.rhs.segment<3>(3 * i);
-      if (prescribed) bi -= SystemRow(model, state, q, i);
-      const Eigen::Vector3d ri = Filtered(state, i, bi);
-      d += ri.dot(state.precond[i] * ri);
-    }
+    for (int i = begin; i < end; ++i) d += s.segment<3>(3 * i).dot(state.precond[i] * s.segment<3>(3 * i));
     partial[part] = d;
   });
   const double delta0 = sum();

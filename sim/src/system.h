@@ -106,6 +106,11 @@ inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const E
   return y;
 }
 
+// q = (I - S) z, the prescribed velocity change, and b' = S (b - A q), the residual of a zero
+// guess. A q is taken column by column at the few vertices with a prescribed change (the
+// contacts), not as a product over the whole cloth.
+void ZeroGuessResidual(const Model& model, const State& state, Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept;
+
 // x <- S x, per vertex
 void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept;
 // x <- (I - S) x, per vertex
