@@ -12,7 +12,8 @@
 // one backward and one forward sweep: the cost of one product with A, the same as an
 // iteration of block Jacobi, while SSOR needs fewer iterations. The solution in the original
 // variables grows by α t each iteration, so ỹ is never formed. r̃ = E⁻¹ r, and r̃' G r̃ =
-// r' M⁻¹ r, the same preconditioned residual norm that the block-Jacobi PCG stops on.
+// r' M⁻¹ r: the stopping test is on the preconditioned residual norm, as in the block-Jacobi
+// PCG with its own M (so one tolerance means a somewhat different error under each).
 
 #include <cmath>
 
