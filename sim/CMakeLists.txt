@@ -3,6 +3,7 @@ add_library(fabric_sim
   src/bending.cc
   src/contact.cc
   src/energy.cc
+  src/energy_guard.cc
   src/forces.cc
   src/material.cc
   src/membrane.cc

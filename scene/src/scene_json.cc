@@ -98,6 +98,8 @@ Result<sim::SceneSpec> SceneFromJson(const nlohmann::json& j, const std::string&
     if (s.contains("max_iterations")) spec.solver.max_iterations = s["max_iterations"].get<int>();
     if (s.contains("warm_start")) spec.solver.warm_start = s["warm_start"].get<bool>();
     if (s.contains("threads")) spec.solver.threads = s["threads"].get<int>();
+    if (s.contains("energy_guard")) spec.solver.energy_guard = s["energy_guard"].get<bool>();
+    if (s.contains("rescue_iterations")) spec.solver.rescue_iterations = s["rescue_iterations"].get<int>();
     if (s.contains("linear_solver")) {
       auto type = sim::LinearSolverFromString(s["linear_solver"].get<std::string>());
       if (!type) return Error{"solver.linear_solver: " + type.error()};

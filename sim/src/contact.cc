@@ -63,6 +63,8 @@ namespace {
 constexpr double kKeepSlack = 1e-2;   // a pressed vertex stays in contact within 1 % of the radius
 constexpr double kPinchCosine = 0.94;  // normals within about 20° of opposite make a pinch
 constexpr double kStickSpeed = 1e-4;   // m/s: a slide slower than this after the step sticks
+constexpr double kDragFactor = 2.0;    // a contact pulling more than twice its bound drags (below)
+constexpr double kAheadSpacing = 0.5;  // a finger's reach within a step caught ahead, of the mesh spacing
 
 Eigen::Vector3d OutwardNormal(const Eigen::Vector3d& d) {
   const double len = d.norm();
@@ -129,7 +131,9 @@ void DetectContacts(const Model& model, State& state) noexcept {
   for (int k = 0; k < nf; ++k) {
     const Eigen::Vector3d& c = state.fingers[k].center;
     const Eigen::Vector3d gap = (lo - c).cwiseMax(c - hi).cwiseMax(0.0);
-    near[k] = gap.norm() <= model.fingers[k].radius * (1.0 + kKeepSlack);
+    // within reach this step: touching, or reached while the finger moves over the step
+    const double reach = model.fingers[k].radius * (1.0 + kKeepSlack) + model.dt * state.fingers[k].velocity.norm();
+    near[k] = gap.norm() <= reach;
     any = any || near[k];
   }
 
@@ -140,7 +144,9 @@ void DetectContacts(const Model& model, State& state) noexcept {
       continue;
     }
     auto xi = state.x.segment<3>(3 * i);
-    std::uint8_t mask = 0;
+    std::uint8_t mask = 0, ahead = 0;
+    double ahead_speed = 0.0;
+    Eigen::Vector3d ahead_normal = Eigen::Vector3d::Zero();
     for (int k = 0; k < nf; ++k) {
       if (!near[k]) continue;
       const double r = model.fingers[k].radius;
@@ -152,7 +158,51 @@ void DetectContacts(const Model& model, State& state) noexcept {
       if (r2 < r * r || kept) {
         mask |= static_cast<std::uint8_t>(1 << k);
         vc.normal[k] = OutwardNormal(d);
+      } else {
+        // outside now, but the finger's own motion would carry it more than the slack inside
+        // within the step: projected onto the surface next step, it would gain the elastic
+        // energy ½ d' K_ii d (d the move, K_ii its stiffness block of the last step) without
+        // any force paying for it. Where that exceeds the energy guard's budget (a stiff cloth
+        // and a fast finger pushing in its plane), it is caught at the surface as the finger
+        // reaches it (below). Elsewhere (a soft cloth, a push out of its plane, a finger that
+        // crosses most of a cell in a step, where the linearised solve could not move the
+        // vertex that far faithfully either) it is left to come inside, as before.
+        const Eigen::Vector3d end = xi - state.fingers[k].center - model.dt * state.fingers[k].velocity;
+        const double depth = r - end.norm();
+        if (depth > kKeepSlack * r && depth < kAheadSpacing * state.vertex_spacing[i]) {
+          const Eigen::Vector3d move = depth * OutwardNormal(end);
+          double stiffness = move.dot(state.stiffness_blocks[model.pattern.diag[i]] * move);
+          if (model.components.bending) stiffness += model.bending.diag[i] * move.squaredNorm();
+          if (0.5 * stiffness > state.guard.budget) {
+            ahead |= static_cast<std::uint8_t>(1 << k);
+            ahead_speed = depth / model.dt;
+            ahead_normal = OutwardNormal(end);
+          }
+        }
       }
+    }
+    vc.ahead_speed = 0.0;
+    vc.ahead = false;
+    if (mask == 0 && (ahead == 1 || ahead == 2)) {
+      // A fast finger meets a vertex: rather than let it in and move it onto the surface
+      // afterwards (a jump that no force pays for: the energy the stiff cloth gains from it is
+      // not work the finger feels, and a haptic rendering of that is active), the contact starts
+      // now, along the normal of the sphere where it will be at the end of the step and with
+      // the velocity that puts the vertex on that sphere then, so the solve pushes it and the
+      // reaction carries the work. It stays where it is.
+      const int k = ahead == 1 ? 0 : 1;
+      if (vc.mask != ahead || vc.mode == ContactMode::kNone) {
+        vc.mode = ContactMode::kSlide;
+        vc.normal_force = 0.0;
+      }
+      vc.mask = ahead;
+      vc.kind = ContactKind::kSingle;
+      vc.normal[k] = ahead_normal;
+      vc.ahead = true;
+      vc.ahead_speed = ahead_speed;
+      state.contact_vertices.push_back(i);
+      state.fingers[k].contacts.push_back(i);
+      continue;
     }
     if (mask == 0) {
       vc = VertexContact{};
@@ -243,7 +293,9 @@ void ApplyContactFilter(const Model& model, State& state) noexcept {
         const Eigen::Vector3d& n = vc.normal[k];
         state.filter[i] = FilterKind::kOneAxis;
         state.filter_p[i] = n;
-        z = (target(n, state.fingers[k].velocity) - v.dot(n)) * n;
+        // a contact caught ahead of the finger is pushed onto where the sphere will be
+        const double normal_velocity = vc.ahead ? vc.ahead_speed : target(n, state.fingers[k].velocity);
+        z = (normal_velocity - v.dot(n)) * n;
         break;
       }
       case ContactKind::kPinch: {
@@ -268,6 +320,57 @@ void ApplyContactFilter(const Model& model, State& state) noexcept {
       }
     }
   }
+}
+
+int ReleasePullingContacts(const Model& model, State& state) noexcept {
+  const double h = model.dt;
+  // the contact that pulls the most beyond its bound; only that one is let go per solve: the
+  // others' reactions change once it is (a stuck vertex dragged behind a sweeping finger drags
+  // the cloth in front of it against the finger too)
+  int worst = -1;
+  double worst_excess = 0.0;
+  for (int i : state.contact_vertices) {
+    const VertexContact& vc = state.contact[i];
+    if (vc.kind == ContactKind::kPinch) continue;
+    const Eigen::Vector3d f = state.reaction.segment<3>(3 * i);
+    const ContactMaterial cm = MaterialOf(model, state, vc);
+    // the pull a contact may exert for one step: what it pressed with, or what stops the
+    // vertex's own motion relative to the finger; up to twice that it is the one-step lag of
+    // the release at the end of the step (ordinary lift-offs pull up to about 1.2 times it),
+    // beyond it the cloth is being dragged
+    const double bound =
+        kDragFactor * std::max(vc.normal_force, model.mass[i] * (state.v.segment<3>(3 * i) - cm.velocity).norm() / h);
+    double pull = 0.0;
+    if (vc.kind == ContactKind::kSingle) {
+      pull = -vc.normal[vc.mask == 1 ? 0 : 1].dot(f);
+    } else {  // wedge: the normal reaction split onto the two normals, as FinishContacts does
+      const Eigen::Vector3d& n0 = vc.normal[0];
+      const Eigen::Vector3d& n1 = vc.normal[1];
+      const double c = n0.dot(n1), f0 = n0.dot(f), f1 = n1.dot(f);
+      const double det = 1.0 - c * c;
+      const double a0 = det > 1e-12 ? (f0 - c * f1) / det : 0.5 * f0;
+      const double a1 = det > 1e-12 ? (f1 - c * f0) / det : 0.5 * f1;
+      pull = -std::min(a0, a1);
+    }
+    if (pull - bound > worst_excess) {
+      worst = i;
+      worst_excess = pull - bound;
+    }
+  }
+  if (worst < 0) return 0;
+  const int i = worst;
+  state.filter[i] = FilterKind::kFree;
+  state.z.segment<3>(3 * i).setZero();
+  state.rhs.segment<3>(3 * i) -= h * state.friction.segment<3>(3 * i);
+  state.friction.segment<3>(3 * i).setZero();
+  state.reaction.segment<3>(3 * i).setZero();
+  state.contact[i] = VertexContact{};
+  // drop it from the contact lists (in place: no allocation)
+  auto& cv = state.contact_vertices;
+  cv.erase(std::remove(cv.begin(), cv.end(), i), cv.end());
+  for (FingerState& fs : state.fingers) fs.contacts.erase(std::remove(fs.contacts.begin(), fs.contacts.end(), i), fs.contacts.end());
+  ++state.guard.released_contacts;
+  return 1;
 }
 
 void FinishContacts(const Model& model, State& state) noexcept {

@@ -35,6 +35,9 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (max_iterations < 1 || max_iterations > 100000) {
     return fail("solver.max_iterations must be between 1 and 100000");
   }
+  if (rescue_iterations < 0 || rescue_iterations > 100000) {
+    return fail("solver.rescue_iterations must be between 0 and 100000");
+  }
   return true;
 }
 

@@ -1,7 +1,12 @@
 #include "fabric/sim/step.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
 #include "cholmod_solver.h"
 #include "contact.h"
+#include "energy_guard.h"
 #include "fabric/config.h"
 #include "fabric/sim/forces.h"
 #include "system.h"
@@ -22,18 +27,250 @@ bool AllFinite(const Eigen::VectorXd& v) noexcept { return v.allFinite(); }
 // no cloth gains 1000 m/s in one step: a solve that says so has failed
 constexpr double kMaxVelocityChange = 1e3;
 
+// Contacts let go (and solves repeated) per step at most; a pull left after them is let go at
+// the end of the step, for the next one.
+constexpr int kReleasePasses = 3;
+// Below this fraction of the energies involved, a growth is round-off.
+constexpr double kRoundOff = 1e-10;
+
+bool SameVector(const Eigen::VectorXd& a, const Eigen::VectorXd& b) noexcept {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+// Solves A dv = b under the filter with the solver the model asks for; dv holds the warm start.
+StepStatus Solve(const Model& model, State& state) noexcept {
+  StepStatus status = StepStatus::kOk;
+  const bool definite = internal::BuildBlockJacobi(model, state);
+  if (!definite || !AllFinite(state.rhs)) {
+    status = definite ? StepStatus::kNonFinite : StepStatus::kIndefinite;
+#if FABRIC_WITH_SUITESPARSE
+  } else if (model.solver.linear_solver == LinearSolverType::kCholmod && state.cholmod) {
+    state.last_solve = SolveStats{};
+    if (!state.cholmod->Solve(model, state)) {
+      status = StepStatus::kIndefinite;
+    } else {
+      state.last_solve.converged = true;
+    }
+#endif
+  } else {
+    const int before = state.last_solve.iterations;
+    state.last_solve = internal::SolvePcg(model, state);
+    state.last_solve.iterations += before;  // a second solve of the same step adds to the first
+    if (state.last_solve.indefinite) {
+      status = StepStatus::kIndefinite;
+    } else if (!state.last_solve.converged) {
+      status = StepStatus::kNotConverged;
+    }
+  }
+  return status;
+}
+
+bool UsesPcg(const Model& model) noexcept {
+#if FABRIC_WITH_SUITESPARSE
+  return !(model.solver.linear_solver == LinearSolverType::kCholmod);
+#else
+  (void)model;
+  return true;
+#endif
+}
+
+// constraint reactions: λ = (I - S)(A dv - b), the force is λ / h
+void ComputeReactions(const Model& model, State& state) noexcept {
+  const Components& c = model.components;
+  if (!(c.pins || c.fingers)) return;
+  internal::MultiplySystem(model, state, state.dv, state.residual_full);
+  state.residual_full -= state.rhs;
+  state.reaction = state.residual_full;
+  internal::ApplyComplementFilter(state, state.reaction);
+  state.reaction /= model.dt;
+}
+
+// The trial end of the step from state.dv: v1 = v + dv, x1 = x + h v1.
+void MakeTrial(const Model& model, State& state) noexcept {
+  state.trial_v = state.v + state.dv;
+  state.trial_x = state.x + model.dt * state.trial_v;
+}
+
+// Work the constraints do on the cloth over the step: h Σ (λ + friction)·v1 (pins do none, a
+// contact's reaction works along the finger's velocity, which its vertex has after the step).
+double ConstraintWork(const Model& model, const State& state) noexcept {
+  double w = 0.0;
+  for (int i : state.contact_vertices) {
+    w += (state.reaction.segment<3>(3 * i) + state.friction.segment<3>(3 * i)).dot(state.trial_v.segment<3>(3 * i));
+  }
+  return model.dt * w;
+}
+
+struct EndEnergy {
+  double elastic = 0.0;  // membrane + bending
+  double total = 0.0;
+};
+
+// Energy at the trial end, with the polar rotations there (stored in state.trial_rotation).
+EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
+  EndEnergy e;
+  e.elastic = internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation) +
+              internal::BendingEnergy(model, state.trial_x);
+  e.total = e.elastic + internal::KineticEnergy(model, state.trial_v) +
+            internal::GravitationalEnergy(model, state.trial_x);
+  return e;
+}
+
+// The energy guard, after the solve and the reactions, before FinishContacts. Backward Euler
+// with this linearisation loses energy (numerical and viscous damping), so
+//   E1 - E0 <= W  (E: kinetic + membrane + bending + gravitational; W: the constraints' work),
+// up to round-off; what breaks it is an unconverged solve (its residual acts as a force that
+// works on the cloth) or the linearisation itself (large rotations in one stiff step). The
+// growth beyond W goes on a ledger, paid back by later dissipation but never credited below
+// -budget; a step that takes the ledger beyond +budget is corrected:
+//  1. an unconverged PCG solve is continued from its iterate with up to rescue_iterations more
+//     iterations (a converged solve is what the dissipation argument assumes);
+//  2. if the energy still grows beyond the budget, the free velocities (the filtered part: not
+//     the pins, not what a contact prescribes) are scaled by s in [0, 1) and the positions follow
+//     (x1 = x0 + h v1(s)), with s from the line between E(0) and E(1) (E(s) is about convex:
+//     kinetic energy and the stretch of a linearised rotation both grow as s²), halved until
+//     E(s) is within budget (at most three tries), else s = 0. This is a damping of this step's
+//     motion only: it removes the excess of a linearisation that turned too far (the stiff,
+//     light 5 ms cell). Where E(0) >= E(1), the growth comes from what the constraints
+//     prescribe and damping cannot remove it: the step is kept as solved, reported, and its
+//     growth counted in EnergyGuardStats::unresolved.
+// The step is taken, not rejected: a rejected step would meet the same state and the same
+// linearisation again (cell (b) of the stability matrix grows in a converged step), and time
+// has to advance under a haptic loop. After a rescue the reactions are those of the longer
+// solve; after damping they stay those of the solve (see there).
+StepStatus GuardEnergy(const Model& model, State& state, double e0, double e0_scale, StepStatus status,
+                       double& elastic1) noexcept {
+  EnergyGuardStats& g = state.guard;
+  MakeTrial(model, state);
+  double work = ConstraintWork(model, state);
+  EndEnergy e1 = TrialEnergy(model, state);
+  auto excess_of = [&](const EndEnergy& e, double w) { return e.total - e0 - w; };
+  double excess = excess_of(e1, work);
+  g.last_excess = excess;
+  elastic1 = e1.elastic;
+  const double round_off = kRoundOff * (e0_scale + std::abs(e1.total) + std::abs(work));
+  const double allowance = std::max(0.0, g.budget - g.ledger) + round_off;
+  if (std::isfinite(excess) && excess <= allowance) {
+    g.ledger = std::max(-g.budget, g.ledger + excess);
+    return status;
+  }
+  ++g.fired;
+
+  // 1. rescue: the PCG continued from its iterate
+  if (status == StepStatus::kNotConverged && UsesPcg(model) && model.solver.rescue_iterations > 0) {
+    state.trial_dv = state.dv;
+    const SolveStats first = state.last_solve;
+    int used = 0;
+    bool ok = true;
+    while (used < model.solver.rescue_iterations) {
+      const SolveStats s = internal::SolvePcg(model, state);
+      used += std::max(s.iterations, 1);
+      if (s.indefinite || !AllFinite(state.dv)) {
+        ok = false;
+        break;
+      }
+      if (s.converged) break;
+    }
+    if (!ok) {
+      state.dv = state.trial_dv;  // keep the first solve
+      state.last_solve = first;
+    } else {
+      state.last_solve.iterations = first.iterations + used;
+      state.last_solve.initial_residual = first.initial_residual;
+      ComputeReactions(model, state);
+      MakeTrial(model, state);
+      work = ConstraintWork(model, state);
+      e1 = TrialEnergy(model, state);
+      excess = excess_of(e1, work);
+      elastic1 = e1.elastic;
+      if (std::isfinite(excess) && excess <= allowance) {
+        ++g.rescued;
+        g.ledger = std::max(-g.budget, g.ledger + excess);
+        return StepStatus::kEnergyGrowth;
+      }
+    }
+  }
+
+  // 2. damping of the free velocities: v1(s) = v1 - (1 - s) u, u = S v1. Where the growth comes
+  // from what the constraints prescribe (a contact vertex pushed several millimetres in one
+  // step: the linearisation of its triangles), stopping the free motion only adds stretch,
+  // E(0) > E(1): the step is then kept as solved, reported, and its growth counted unresolved.
+  const double target = e0 + work + allowance;
+  Eigen::VectorXd& u = state.trial_dv;  // scratch
+  u = state.v + state.dv;
+  internal::ApplyFilter(state, u);
+  auto trial_at = [&](double s) {
+    state.trial_v = state.v + state.dv - (1.0 - s) * u;
+    state.trial_x = state.x + model.dt * state.trial_v;
+    return TrialEnergy(model, state);
+  };
+  const EndEnergy zero = trial_at(0.0);
+  double s = 1.0;
+  EndEnergy best = e1;
+  if (zero.total < e1.total) {
+    s = 0.0;
+    best = zero;
+    if (zero.total < target) {
+      double trial = (target - zero.total) / (e1.total - zero.total);
+      for (int k = 0; k < 3; ++k, trial *= 0.5) {
+        const EndEnergy e = trial_at(trial);
+        if (e.total <= target) {
+          s = trial;
+          best = e;
+          break;
+        }
+      }
+    }
+  }
+  if (s == 1.0 || s == 0.0) best = trial_at(s);  // the trial state and rotations of s
+  if (s < 1.0) ++g.damped;
+  // the corrected step: dv(s). The reactions stay those of the solve: the damping is an extra
+  // viscosity of the free motion that no finger exerts (recomputed from dv(s), a stiff cloth
+  // whose free motion stopped would need a huge force to follow a contact), and the constrained
+  // velocities, along which they work, are the solve's
+  state.dv = state.trial_v - state.v;
+  work = ConstraintWork(model, state);
+  excess = best.total - e0 - work;
+  if (excess > allowance) g.unresolved += excess - allowance;
+  g.ledger = std::clamp(g.ledger + excess, -g.budget, g.budget);
+  elastic1 = best.elastic;
+  return StepStatus::kEnergyGrowth;
+}
+
 }  // namespace
 
 StepStatus Step(const Model& model, State& state) noexcept {
   const double h = model.dt;
   const Components& c = model.components;
+  const bool guard = model.solver.energy_guard;
   state.membrane_coeff = h * model.material.damping.stretch + h * h;
   state.bending_coeff = c.bending ? h * model.material.damping.bend + h * h : 0.0;
+  ++state.guard_stamp;
+  // the rotations the guard computed at the end of the last step are those of state.x, unless
+  // the caller moved the cloth since
+  const bool reuse = guard && state.guard_valid && SameVector(state.x, state.guard_x);
+  state.guard_valid = false;
 
   // forces at the start of the step: membrane, bending, gravity
   // fingertips first: contact vertices are moved onto the spheres before the forces
   if (c.fingers) internal::DetectContacts(model, state);
-  ComputeForces(model, state, RotationUpdate::kRecompute);
+  double elastic0 = 0.0;
+  if (reuse) {
+    // only the triangles around the contact vertices moved since the guard's polar rotations
+    elastic0 = state.guard_elastic + internal::RefreshAroundContacts(model, state);
+    ComputeForces(model, state, RotationUpdate::kFrozen);
+  } else {
+    ComputeForces(model, state, RotationUpdate::kRecompute);
+    if (guard) {
+      elastic0 = internal::MembraneEnergyWith(model, state.rotation, state.x) + internal::BendingEnergy(model, state.x);
+    }
+  }
+  double e0 = 0.0, e0_scale = 0.0;
+  if (guard) {
+    const double gravitational = internal::GravitationalEnergy(model, state.x);
+    e0 = elastic0 + gravitational + internal::KineticEnergy(model, state.v);
+    e0_scale = std::abs(elastic0) + std::abs(gravitational) + std::abs(e0);
+  }
   if (c.fingers) internal::ApplyFriction(model, state);
   // b = h (f0 + h ∂f/∂x v0) with the viscous forces -τ K v folded in: -(h τ + h²) K v0
   state.rhs = h * state.force;
@@ -54,25 +291,17 @@ StepStatus Step(const Model& model, State& state) noexcept {
 
   // solve A dv = b under the filter
   if (!model.solver.warm_start) state.dv.setZero();
-  StepStatus status = StepStatus::kOk;
-  const bool definite = internal::BuildBlockJacobi(model, state);
-  if (!definite || !AllFinite(state.rhs)) {
-    status = definite ? StepStatus::kNonFinite : StepStatus::kIndefinite;
-#if FABRIC_WITH_SUITESPARSE
-  } else if (model.solver.linear_solver == LinearSolverType::kCholmod && state.cholmod) {
-    state.last_solve = SolveStats{};
-    if (!state.cholmod->Solve(model, state)) {
-      status = StepStatus::kIndefinite;
-    } else {
-      state.last_solve.converged = true;
-    }
-#endif
-  } else {
-    state.last_solve = internal::SolvePcg(model, state);
-    if (state.last_solve.indefinite) {
-      status = StepStatus::kIndefinite;
-    } else if (!state.last_solve.converged) {
-      status = StepStatus::kNotConverged;
+  state.last_solve = SolveStats{};
+  StepStatus status = Solve(model, state);
+  bool reactions = false;
+  // a contact can only push: one that drags the cloth is let go and the step solved again
+  if (c.fingers && model.solver.release_pulling_contacts) {
+    for (int pass = 0; pass < kReleasePasses && !Rejected(status) && AllFinite(state.dv); ++pass) {
+      ComputeReactions(model, state);
+      reactions = true;
+      if (internal::ReleasePullingContacts(model, state) == 0) break;
+      status = Solve(model, state);
+      reactions = false;
     }
   }
   if (!Rejected(status) && !AllFinite(state.dv)) status = StepStatus::kNonFinite;
@@ -86,19 +315,24 @@ StepStatus Step(const Model& model, State& state) noexcept {
     return status;
   }
 
-  // constraint reactions: λ = (I - S)(A dv - b), the force is λ / h
-  if (c.pins || c.fingers) {
-    internal::MultiplySystem(model, state, state.dv, state.residual_full);
-    state.residual_full -= state.rhs;
-    state.reaction = state.residual_full;
-    internal::ApplyComplementFilter(state, state.reaction);
-    state.reaction /= h;
-  }
+  if (!reactions) ComputeReactions(model, state);
+  double elastic1 = 0.0;
+  if (guard) status = GuardEnergy(model, state, e0, e0_scale, status, elastic1);
   if (c.fingers) internal::FinishContacts(model, state);
 
   // velocity and position update
-  state.v += state.dv;
-  state.x += h * state.v;
+  if (guard) {
+    state.v = state.trial_v;
+    state.x = state.trial_x;
+    // the rotations at the new positions are the next step's (see `reuse`)
+    state.rotation.swap(state.trial_rotation);
+    state.guard_x = state.x;
+    state.guard_elastic = elastic1;
+    state.guard_valid = true;
+  } else {
+    state.v += state.dv;
+    state.x += h * state.v;
+  }
   state.time += h;
   ++state.steps;
   state.last_status = status;

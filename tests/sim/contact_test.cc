@@ -133,6 +133,10 @@ TEST(Contact, DoubleContactsStayOnTheLineBothTangentPlanesLeave) {
   auto spec = testing::GridScene(0.02, 0.02, 5, 5, testing::ClothMaterial(true));
   spec.gravity.setZero();
   spec.fingers = {Finger("index", {0.005, 0.01, 0.004}), Finger("thumb", {0.015, 0.01, 0.004})};
+  // the patch is thrown away from the fingers, so the lens vertices, moved 2-4 mm onto the
+  // spheres at once, are held back by them: the solve pulls on them, and the step would let
+  // them go at once (solver.release_pulling_contacts); this test is about the two-axis filter
+  spec.solver.release_pulling_contacts = false;
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);
   for (int i = 0; i < m.num_vertices; ++i) s.v.segment<3>(3 * i) = Eigen::Vector3d(0.1, 0.2, -0.3);

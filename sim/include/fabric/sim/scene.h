@@ -31,6 +31,16 @@ struct SolverOptions {
   bool warm_start = true;  // start PCG from the previous step's velocity change
   int threads = 1;  // 1, or 2: the PCG's loops split over a persistent second thread
   LinearSolverType linear_solver = LinearSolverType::kPcg;
+  // The energy guard of the step (step.h): a step whose total energy grows by more than the
+  // constraints' work and a small budget is corrected and reported as kEnergyGrowth.
+  bool energy_guard = true;
+  // PCG iterations the guard may add, beyond max_iterations, to an unconverged step whose
+  // energy grew (0: none, go straight to damping).
+  int rescue_iterations = 1000;
+  // Contacts that would pull the cloth towards the finger harder than they pressed on it (or
+  // than it takes to stop the vertex against the finger) are let go within the step and the
+  // step is solved again (contact.h). Off: they are let go only for the next step.
+  bool release_pulling_contacts = true;
 
   bool IsValid(std::string* error) const;
 };

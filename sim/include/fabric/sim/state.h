@@ -32,6 +32,10 @@ enum class StepStatus {
   kIndefinite,    // the system matrix was not positive definite: step rejected
   kNonFinite,     // a non-finite number appeared: step rejected, state left as before
   kDiverged,      // the solve asked for a velocity change beyond 1000 m/s: step rejected
+  // The energy guard (step.h) found the step's total energy growing beyond the constraints'
+  // work and its budget, and corrected it: the step was taken, after a longer PCG solve or
+  // with the free velocities damped so that the growth stays within the budget.
+  kEnergyGrowth,
 };
 const char* ToString(StepStatus status);
 // True for the statuses whose step was not taken.
@@ -54,6 +58,11 @@ struct VertexContact {
   Eigen::Vector3d normal[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // outward, per finger
   double normal_force = 0.0;  // compressive normal reaction of the last step, N (both faces of a pinch)
   Eigen::Vector3d slip = Eigen::Vector3d::Zero();  // tangential velocity relative to the finger, m/s
+  // A contact caught before it touches (a fast finger reaching the vertex within the step,
+  // contact.cc): its normal is the one of the sphere at the end of the step, and the step gives
+  // the vertex the normal velocity (m/s) that puts it on that sphere.
+  bool ahead = false;
+  double ahead_speed = 0.0;
 };
 
 struct SolveStats {
@@ -62,6 +71,18 @@ struct SolveStats {
   double final_residual = 0.0;    // sqrt(r' P r)
   bool converged = false;
   bool indefinite = false;  // a negative curvature (or NaN) showed A is not positive definite
+};
+
+// What the energy guard of the step (step.h) did so far.
+struct EnergyGuardStats {
+  long fired = 0;    // steps whose energy grew beyond the budget (reported as kEnergyGrowth)
+  long rescued = 0;  // of which the longer PCG solve removed the growth
+  long damped = 0;   // of which the free velocities had to be damped
+  long released_contacts = 0;  // contacts let go within a step because they pulled (contact.h)
+  double budget = 0.0;  // J: growth beyond the constraints' work tolerated in any window of steps
+  double ledger = 0.0;  // J: growth not yet paid back by dissipation, in [-budget, budget]
+  double last_excess = 0.0;  // J: E1 - E0 - W of the last step, before any correction
+  double unresolved = 0.0;   // J: growth that even full damping could not remove (summed)
 };
 
 struct State {
@@ -95,11 +116,25 @@ struct State {
   std::vector<FingerState> fingers;
   std::vector<VertexContact> contact;  // (nv)
   std::vector<int> contact_vertices;   // vertices in contact this step (capacity nv)
+  std::vector<double> vertex_spacing;  // shortest rest edge at each vertex, m (nv)
   Eigen::VectorXd friction;            // kinetic friction on the cloth this step, N  (3 nv)
 
   SolveStats last_solve;
   StepStatus last_status = StepStatus::kOk;
   long rejected_steps = 0;  // indefinite or non-finite solves, state left unchanged
+
+  // energy guard (step.h): statistics, and what it keeps from step to step
+  EnergyGuardStats guard;
+  Eigen::VectorXd guard_x;  // positions the last step left, whose rotations state.rotation holds (3 nv)
+  double guard_elastic = 0.0;  // membrane + bending energy at guard_x, J
+  bool guard_valid = false;    // guard_x, guard_elastic and state.rotation belong together
+  long guard_stamp = 0;        // step attempts, to visit each triangle once per attempt
+  std::vector<long> triangle_stamp;  // (nt)
+  std::vector<Eigen::Matrix<double, 3, 2>> trial_rotation;  // rotations at the trial positions (nt)
+  Eigen::VectorXd trial_x, trial_v, trial_dv;  // the step before it is committed (3 nv)
+  // the triangles around each vertex (CSR), for the local work around the contacts
+  std::vector<int> vertex_triangle_start;  // (nv + 1)
+  std::vector<int> vertex_triangles;       // (3 nt)
 
   std::shared_ptr<CholmodSolver> cholmod;  // only for LinearSolverType::kCholmod
   // the PCG's second thread (solver.threads == 2). A copied State shares it: step copies one

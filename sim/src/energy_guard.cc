@@ -1,0 +1,148 @@
+#include "energy_guard.h"
+
+#include <algorithm>
+
+#include "fabric/sim/membrane.h"
+
+namespace fabric::sim::internal {
+namespace {
+
+Vector9d Gather(const MembraneElement& e, const Eigen::VectorXd& x) {
+  Vector9d g;
+  for (int k = 0; k < 3; ++k) g.segment<3>(3 * k) = x.segment<3>(3 * e.v[k]);
+  return g;
+}
+
+// MembraneEnergy (membrane.h) without its zero rows: the local displacement of vertex 0 is
+// zero, so ½ u' K u involves the 4 x 4 block of vertices 1 and 2 only
+inline double LeanMembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) {
+  Eigen::Vector4d w;
+  w.head<2>() = R.transpose() * (x.segment<3>(3) - x.segment<3>(0)) - e.p1;
+  w.tail<2>() = R.transpose() * (x.segment<3>(6) - x.segment<3>(0)) - e.p2;
+  return 0.5 * w.dot(e.stiffness.block<4, 4>(2, 2) * w);
+}
+
+// The energy guard's budget, as a fraction of m |g| L (m the cloth's mass, |g| at least 1 m/s²,
+// L the rest diagonal; the stability harness's scale, whose limit is 2 %): the growth beyond
+// the constraints' work tolerated in any window of steps. Calibration (fabric-bench stability
+// cells, the examples, every test): ordinary steps lose energy, so the ledger stays at or below
+// zero; the steps that grew it beyond 1e-3 m g L were the unstable cells (sliver meshes at the
+// PCG cap: +1e-3 per step and rising; k = 1e6 N/m, dt 5 ms: +0.18 in one converged step, the
+// linearisation of large rotations; the stiff sweep: +1700 in one step) and single steps of
+// other stiff, 5 ms cells (k >= 1e5 N/m, or a 2 m/s sweep) that grew their kinetic and elastic
+// energy by 10-70 % in one step.
+constexpr double kBudgetFraction = 1e-3;
+
+}  // namespace
+
+double GuardBudget(const Model& model) noexcept {
+  Eigen::Vector3d lo = model.rest_positions.front(), hi = lo;
+  for (const Eigen::Vector3d& p : model.rest_positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return kBudgetFraction * model.total_mass() * std::max(model.gravity.norm(), 1.0) * (hi - lo).norm();
+}
+
+double KineticEnergy(const Model& model, const Eigen::VectorXd& v) noexcept {
+  double e = 0.0;
+  for (int i = 0; i < model.num_vertices; ++i) e += model.mass[i] * v.segment<3>(3 * i).squaredNorm();
+  return 0.5 * e;
+}
+
+double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
+  double e = 0.0;
+  for (int i = 0; i < model.num_vertices; ++i) e -= model.mass[i] * model.gravity.dot(x.segment<3>(3 * i));
+  return e;
+}
+
+double BendingEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
+  if (!model.components.bending) return 0.0;
+  // K_b is symmetric and its rows list their columns in increasing order: the diagonal, plus
+  // twice the part right of it
+  const ScalarCsr& k = model.bending;
+  double diagonal = 0.0, upper = 0.0;
+  for (int i = 0; i < model.num_vertices; ++i) {
+    const auto xi = x.segment<3>(3 * i);
+    diagonal += k.diag[i] * xi.squaredNorm();
+    Eigen::Vector3d kx = Eigen::Vector3d::Zero();
+    for (int s = k.row_start[i + 1] - 1; s >= k.row_start[i] && k.col[s] > i; --s) {
+      kx += k.value[s] * x.segment<3>(3 * k.col[s]);
+    }
+    upper += xi.dot(kx);
+  }
+  return 0.5 * diagonal + upper;
+}
+
+double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation,
+                          const Eigen::VectorXd& x) noexcept {
+  double e = 0.0;
+  for (int t = 0; t < model.num_triangles; ++t) {
+    const MembraneElement& el = model.elements[t];
+    e += LeanMembraneEnergy(el, rotation[t], Gather(el, x));
+  }
+  return e;
+}
+
+double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
+                           const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
+                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept {
+  double e = 0.0;
+  for (int t = 0; t < model.num_triangles; ++t) {
+    const MembraneElement& el = model.elements[t];
+    const Vector9d xt = Gather(el, x);
+    // exactly as ComputeForces(kRecompute) computes it, so that the next step can reuse it
+    rotation[t] = PolarRotation(el, xt.segment<3>(0), xt.segment<3>(3), xt.segment<3>(6), fallback[t]);
+    e += LeanMembraneEnergy(el, rotation[t], xt);
+  }
+  return e;
+}
+
+double RefreshAroundContacts(const Model& model, State& state) noexcept {
+  const long stamp = state.guard_stamp;
+  const Eigen::VectorXd& g = state.guard_x;
+  const Eigen::VectorXd& x = state.x;
+  double delta = 0.0;
+  for (int i : state.contact_vertices) {
+    for (int s = state.vertex_triangle_start[i]; s < state.vertex_triangle_start[i + 1]; ++s) {
+      const int t = state.vertex_triangles[s];
+      if (state.triangle_stamp[t] == stamp) continue;
+      state.triangle_stamp[t] = stamp;
+      const MembraneElement& el = model.elements[t];
+      const Vector9d xt = Gather(el, x);
+      delta -= LeanMembraneEnergy(el, state.rotation[t], Gather(el, g));
+      state.rotation[t] =
+          PolarRotation(el, xt.segment<3>(0), xt.segment<3>(3), xt.segment<3>(6), state.rotation[t]);
+      delta += LeanMembraneEnergy(el, state.rotation[t], xt);
+    }
+  }
+  if (model.components.bending) {
+    // ½ (g + d)' K (g + d) - ½ g' K g = d' K g + ½ d' K d, d nonzero on the contact vertices only
+    const ScalarCsr& k = model.bending;
+    for (int i : state.contact_vertices) {
+      const Eigen::Vector3d di = x.segment<3>(3 * i) - g.segment<3>(3 * i);
+      if (di.isZero(0.0)) continue;
+      Eigen::Vector3d kg = Eigen::Vector3d::Zero(), kd = Eigen::Vector3d::Zero();
+      for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
+        const int j = k.col[s];
+        kg += k.value[s] * g.segment<3>(3 * j);
+        kd += k.value[s] * (x.segment<3>(3 * j) - g.segment<3>(3 * j));
+      }
+      delta += di.dot(kg) + 0.5 * di.dot(kd);
+    }
+  }
+  return delta;
+}
+
+void BuildVertexTriangles(const Model& model, State& state) {
+  const int nv = model.num_vertices;
+  state.vertex_triangle_start.assign(nv + 1, 0);
+  for (const MembraneElement& el : model.elements) {
+    for (int v : el.v) ++state.vertex_triangle_start[v + 1];
+  }
+  for (int i = 0; i < nv; ++i) state.vertex_triangle_start[i + 1] += state.vertex_triangle_start[i];
+  state.vertex_triangles.assign(state.vertex_triangle_start[nv], 0);
+  std::vector<int> fill(state.vertex_triangle_start.begin(), state.vertex_triangle_start.end() - 1);
+  for (int t = 0; t < model.num_triangles; ++t) {
+    for (int v : model.elements[t].v) state.vertex_triangles[fill[v]++] = t;
+  }
+}
+
+}  // namespace fabric::sim::internal
