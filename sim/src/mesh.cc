@@ -19,6 +19,15 @@ double Quality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::
   return sum > 0.0 ? 4.0 * std::sqrt(3.0) * area / sum : 0.0;
 }
 
+// Slivers below this quality are rejected. A sliver's stiffness grows as 1 / quality² next to
+// its neighbours', and the PCG needs about 1 / quality iterations more: in fabric-bench
+// stability (16², 20 cm, PCG capped at 100 iterations, as a real-time budget does), a column of
+// slivers 1e-6 m and 3e-6 m wide (quality 1.3e-4 and 3.9e-4) ran at the cap in almost every step
+// and blew up (the energy guard now catches that, at up to ten times the cost per step), one
+// 1e-5 m wide (1.3e-3) stayed stable. Such triangles (aspect ratios beyond about 1000) are a
+// modelling error; the mesh is refused with its triangle named rather than simulated badly.
+constexpr double kMinQuality = 1e-3;
+
 }  // namespace
 
 Result<TriangleMesh> MakeGrid(double size_x, double size_y, int nx, int ny) {
@@ -169,7 +178,7 @@ Status ValidateMesh(const TriangleMesh& mesh) {
     const Eigen::Vector3d& b = mesh.positions[tri[1]];
     const Eigen::Vector3d& c = mesh.positions[tri[2]];
     const double quality = Quality(a, b, c);
-    if (quality < 1e-6) {
+    if (quality < kMinQuality) {
       std::ostringstream s;
       s << name << " is degenerate (zero area or a sliver, quality " << quality << ")";
       return Error{s.str()};

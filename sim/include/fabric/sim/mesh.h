@@ -33,7 +33,7 @@ Result<TriangleMesh> ParseObj(const std::string& text, const Eigen::Vector3d& wa
 
 // Rejects meshes a solver cannot use, with a message naming the first offence: no triangles,
 // out-of-range or repeated indices, non-finite coordinates, degenerate (near-zero area or
-// sliver) triangles, duplicate vertices, unused vertices, non-manifold edges (more than two
+// sliver: quality 4 sqrt(3) A / (a² + b² + c²) below 1e-3, see mesh.cc) triangles, duplicate vertices, unused vertices, non-manifold edges (more than two
 // triangles), inconsistent orientation, and a warp direction parallel to a triangle normal.
 Status ValidateMesh(const TriangleMesh& mesh);
 
