@@ -73,6 +73,10 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
   if (options.max_solver_iterations > 0) {
     spec.solver.max_iterations =
         std::min(spec.solver.max_iterations, options.max_solver_iterations);
+    // the energy guard's rescue of an unconverged step stays within the same budget again, so
+    // that a guarded step costs at most two capped solves (then it damps instead)
+    spec.solver.rescue_iterations =
+        std::min(spec.solver.rescue_iterations, options.max_solver_iterations);
   }
   // a finger the scene lacks takes the other finger's contact properties (one hand, one skin)
   const sim::FingerSpec* scene_finger = spec.fingers.empty() ? nullptr : &spec.fingers.front();
@@ -175,7 +179,11 @@ bool HapticLoop::StepCloth(TickRecord& record) noexcept {
   stats_.step_time.Add(record.step_ns);
   record.step_status = static_cast<std::int32_t>(status);
   if (status == sim::StepStatus::kNotConverged) ++stats_.not_converged_steps;
-  bool ok = status == sim::StepStatus::kOk || status == sim::StepStatus::kNotConverged;
+  if (status == sim::StepStatus::kEnergyGrowth) ++stats_.energy_corrected_steps;
+  // an energy-corrected step was taken (its state is finite and its energy within the guard's
+  // budget); Tick restarts the force from zero after it
+  bool ok = status == sim::StepStatus::kOk || status == sim::StepStatus::kNotConverged ||
+            status == sim::StepStatus::kEnergyGrowth;
   for (int k = 0; k < kNumFingers && ok; ++k) {
     const int j = sim_finger_[k];
     if (j >= 0 && !state_.fingers[j].force.allFinite()) ok = false;
@@ -292,15 +300,24 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
 
   // cloth step with the proxies as the fingertips
   const bool solved = StepCloth(record);
+  // the solver had to correct this step's energy: its motion (and so the cloth force) is not
+  // the dynamics the user should feel, so the force restarts from zero through the soft start,
+  // as after a rejected solve, and neither the proxies nor the tactile frames take the cloth
+  // force of this step; the corrected state is kept
+  const bool corrected = solved && state_.last_status == sim::StepStatus::kEnergyGrowth;
   if (!solved) {
     ++stats_.rejected_steps;
     flags |= kHostSolveRejected;
     guard_.Trip();
     Recover();
   } else {
+    if (corrected) {
+      flags |= kHostEnergyCorrected;
+      guard_.Trip();
+    }
     for (int k = 0; k < kNumFingers; ++k) {
       const int j = sim_finger_[k];
-      cloth_force_[k] = j >= 0 ? state_.fingers[j].force : Eigen::Vector3d::Zero();
+      cloth_force_[k] = j >= 0 && !corrected ? state_.fingers[j].force : Eigen::Vector3d::Zero();
     }
     if (tick_ % kCheckpointEvery == 0) checkpoint_x_ = state_.x;
   }
@@ -314,7 +331,7 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
     limited |= g.rate_limited;
     stats_.max_force_sent = std::max(stats_.max_force_sent, g.force.norm());
     const int j = sim_finger_[k];
-    if (solved && j >= 0) {
+    if (solved && !corrected && j >= 0) {
       const auto& finger = state_.fingers[j];
       RenderTactile(options_.tactile, options_.pads[k], finger.center, finger.force,
                     finger.contacts, state_.x, state_.reaction, tactile_[k]);

@@ -76,6 +76,7 @@ nlohmann::json SummaryJson(const SessionInfo& info, const HapticLoop& loop) {
       {"rejected_steps", s.rejected_steps},
       {"recoveries", s.recoveries},
       {"not_converged_steps", s.not_converged_steps},
+      {"energy_corrected_steps", s.energy_corrected_steps},
       {"clamped_ticks", s.clamped_ticks},
       {"rate_limited_ticks", s.rate_limited_ticks},
       {"send_failures", s.send_failures},

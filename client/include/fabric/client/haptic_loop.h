@@ -43,7 +43,8 @@ struct HapticOptions {
   Eigen::Vector3d workspace_offset = Eigen::Vector3d::Zero();  // scene = device + offset, m
   int max_datagrams_per_tick = 64;  // bounds the receive work of one period
   // Real-time budget: caps the scene's PCG iterations when positive (0 keeps the scene's).
-  // A capped step that has not converged is still taken (kNotConverged, counted).
+  // A capped step that has not converged is still taken (kNotConverged, counted); the energy
+  // guard's rescue of such a step is capped alike (solver.rescue_iterations).
   int max_solver_iterations = 0;
 
   bool IsValid(std::string* error) const;
@@ -79,6 +80,7 @@ struct LoopStats {
   std::int64_t clamped_ticks = 0;
   std::int64_t rate_limited_ticks = 0;
   std::int64_t not_converged_steps = 0;
+  std::int64_t energy_corrected_steps = 0;  // kEnergyGrowth: taken, force restarted from zero
   std::int64_t send_failures = 0;
   std::int64_t records_dropped = 0;  // recorder ring full
   double max_force_sent = 0.0;       // N, largest magnitude ever sent

@@ -40,6 +40,8 @@ inline constexpr std::uint32_t kHostSolveRejected = 1u
 inline constexpr std::uint32_t kHostForceClamped = 1u << 3;  // a finger force hit the clamp
 inline constexpr std::uint32_t kHostRateLimited = 1u << 4;   // a finger force hit the rate limit
 inline constexpr std::uint32_t kHostTactileSaturated = 1u << 5;  // an actuator is at full level
+// the solver's energy guard corrected this period's step: force restarted from zero
+inline constexpr std::uint32_t kHostEnergyCorrected = 1u << 6;
 
 struct Vec3f64 {
   double x = 0.0, y = 0.0, z = 0.0;
