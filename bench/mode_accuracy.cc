@@ -55,7 +55,7 @@ struct Outcome {
   double error = std::nan("");
   long steps = 0;
   double wall_s = 0, sim_s = 0, step_median_us = 0, step_p99_us = 0, iterations_mean = 0;
-  long not_converged = 0, rejected = 0;
+  long not_converged = 0, rejected = 0, energy_corrected = 0;
 };
 
 // steps a model for `duration`, timing every step; `observe` sees the state after each step
@@ -74,6 +74,7 @@ Outcome Simulate(const sim::Model& model, double duration, const std::function<v
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     its.push_back(state.last_solve.iterations);
     if (s == sim::StepStatus::kNotConverged) ++o.not_converged;
+    if (s == sim::StepStatus::kEnergyGrowth) ++o.energy_corrected;
     if (sim::Rejected(s)) ++o.rejected;
     if (observe) observe(state);
   }
@@ -289,7 +290,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
   long done = 0;
   CsvWriter csv({"case", "sweep", "resolution", "dt_ms", "tolerance", "steps", "sim_time_s", "wall_s",
                  "wall_per_sim_second_s", "step_median_us", "step_p99_us", "pcg_iterations_mean", "not_converged",
-                 "rejected", "error", "error_unit", "within_1khz_budget", "reference"});
+                 "rejected", "energy_corrected", "error", "error_unit", "within_1khz_budget", "reference"});
   std::string md;
   for (Case& c : cases) {
     if (c.prepare) {
@@ -316,7 +317,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       csv.Row({c.name, s.sweep, std::to_string(s.n), CsvNumber(1e3 * s.dt), CsvNumber(s.tol), std::to_string(o.steps),
                CsvNumber(o.sim_s), CsvNumber(o.wall_s), CsvNumber(per_sim), CsvNumber(o.step_median_us),
                CsvNumber(o.step_p99_us), CsvNumber(o.iterations_mean), std::to_string(o.not_converged),
-               std::to_string(o.rejected), CsvNumber(o.error), c.error_label, budget ? "yes" : "no", c.reference});
+               std::to_string(o.rejected), std::to_string(o.energy_corrected), CsvNumber(o.error), c.error_label, budget ? "yes" : "no", c.reference});
       Series& ser = by_sweep[s.sweep];
       ser.name = s.sweep == "mesh" ? "mesh resolution" : s.sweep == "dt" ? "time step" : "PCG tolerance";
       ser.x.push_back(per_sim);

@@ -164,7 +164,8 @@ int RunPeers(const BenchOptions& options, const std::string& command) {
     csv.Row({"fabrichand", std::to_string(n), std::to_string(n * n), "yes", std::to_string(ours.samples),
              CsvNumber(ours.median), CsvNumber(ours.p99), CsvNumber(1e3 * sag), finite ? "yes" : "no", "1",
              "membrane 500/400/40 N/m, Poisson 0.3, bending 1.5e-5/1.2e-5 N·m; PCG iterations mean " +
-                 Fixed(ours_it.mean, 1) + ", not converged " + std::to_string(t.not_converged)});
+                 Fixed(ours_it.mean, 1) + ", not converged " + std::to_string(t.not_converged) +
+                 (t.energy_corrected > 0 ? ", energy corrected " + std::to_string(t.energy_corrected) : "")});
     table += "| " + std::to_string(n) + " | fabrichand (PCG it. " + Fixed(ours_it.mean, 1) + ") | " + Micros(ours.median) + " | " + Micros(ours.p99) +
              " | 1 | " + Fixed(1e3 * sag, 4) + " | " + (finite ? "yes" : "no") + " |\n";
     lines[0].x.push_back(n * n), lines[0].y.push_back(ours.median);

@@ -38,7 +38,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
-                 "replay_mismatches", "heap_bytes_per_vertex", "contact_vertices_mean"});
+                 "energy_corrected", "replay_mismatches", "heap_bytes_per_vertex", "contact_vertices_mean"});
   std::vector<std::string> cats;
   Series update = NamedSeries("update (forces, rotations, assembly)"), pcg = NamedSeries("PCG"), rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
@@ -84,7 +84,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(st.mean), CsvNumber(st.max), std::to_string(ss.samples), CsvNumber(ss.median),
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
-             std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex),
+             std::to_string(times.energy_corrected), std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex),
              CsvNumber(Summarise(times.contacts).mean)});
     cats.push_back(std::to_string(n) + "²");
     update.y.push_back(su.median);

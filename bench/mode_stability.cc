@@ -22,7 +22,7 @@ const char* const kStabilityHelp =
     "  500; --quick: a reduced matrix, 60 steps) and reports stable or not (energy may grow only\n"
     "  by the fingers' work, at most 2 % of m g L), the largest energy growth, PCG iterations,\n"
     "  non-finite numbers in positions, velocities and finger forces, and whether the solver\n"
-    "  flagged them (rejected steps).\n"
+    "  flagged them (rejected steps, or steps its energy guard corrected: kEnergyGrowth).\n"
     "  Writes stability.csv, stability_k_dt.svg, stability_b_dt.svg, stability_iterations.svg,\n"
     "  stability.md. Exit code 3 when a non-finite number escaped an accepted step.\n";
 
@@ -176,7 +176,11 @@ std::vector<Cell> Matrix(bool quick, double tol, long steps) {
     double gap;
     bool row;
   };
+  // ValidateMesh refuses triangles of quality below 1e-3 (the 1e-6 m slivers, 1.3e-4): the
+  // 1e-5 m ones (1.3e-3) are the thinnest it accepts
   const MeshCase meshes[] = {{"sliver column, gap 1e-4 m", 1e-4, false},
+                             {"sliver column, gap 1e-5 m", 1e-5, false},
+                             {"sliver row+column, 1e-5 m cells", 1e-5, true},
                              {"sliver column, gap 1e-6 m", 1e-6, false},
                              {"sliver row+column, 1e-6 m cells", 1e-6, true},
                              {"sliver column, gap 1e-9 m", 1e-9, false},
@@ -205,7 +209,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   Report report(options, "stability", command);
   CsvWriter csv({"group", "membrane_N_per_m", "bending_N_m", "density_kg_m2", "dt_ms", "finger_speed_m_s",
                  "grip_N", "mesh", "mesh_accepted", "mesh_message", "steps", "sim_time_s", "verdict", "stable",
-                 "finite", "rejected", "state_rejected_steps", "indefinite", "nonfinite", "diverged", "not_converged", "max_energy_growth",
+                 "finite", "rejected", "state_rejected_steps", "indefinite", "nonfinite", "diverged", "not_converged", "energy_corrected", "max_energy_growth",
                  "max_speed_m_s", "pcg_iterations_median", "pcg_iterations_max", "max_finger_force_N",
                  "contact_steps"});
   CellLimits limits;
@@ -218,8 +222,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   std::map<std::string, std::string> capped_verdict;  // bad mesh -> verdict with the 2000 cap
   std::string table =
       "| group | k (N/m) | B (N·m) | ρ (kg/m²) | dt (ms) | finger (m/s) | grip (N) | mesh | verdict | energy growth | "
-      "rejected | not conv. | PCG it. median/max | max speed (m/s) | steps in contact | max finger force (N) |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "rejected | corrected | not conv. | PCG it. median/max | max speed (m/s) | steps in contact | max finger force (N) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     Cell& c = cells[i];
     bar.SetLabel(c.group + " " + c.mesh);
@@ -235,7 +239,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
       row.insert(row.end(), {"0", "0", "mesh rejected", "no"});
       csv.Row(row);
       ++counts["mesh rejected"];
-      table += head + "rejected: " + model.error() + " | | | | | | | |\n";
+      table += head + "rejected: " + model.error() + " | | | | | | | | |\n";
       continue;
     }
     sim::State state = sim::MakeState(*model);
@@ -251,19 +255,22 @@ int RunStability(const BenchOptions& options, const std::string& command) {
                   ": " + verdict + "; energy grew " + Sci(r.max_energy_growth) + " m g L beyond the fingers' work, max speed " +
                   Fixed(r.max_speed, 2) + " m/s; PCG at its iteration cap in " + std::to_string(r.not_converged) + "/" +
                   std::to_string(r.steps) + " steps (accepted as kNotConverged); rejected " +
-                  std::to_string(r.rejected) + "; fingertip in contact " + std::to_string(r.contact_steps) +
+                  std::to_string(r.rejected) + "; energy corrected (kEnergyGrowth) " +
+                  std::to_string(r.energy_growth) + "; fingertip in contact " + std::to_string(r.contact_steps) +
                   " steps, max finger force " + Fixed(r.max_finger_force, 3) + " N@@" + c.mesh + "@@\n";
     }
     if (r.verdict == Verdict::kNonFiniteEscaped) ++escaped;
     row.insert(row.end(), {std::to_string(r.steps), Sci(r.sim_time), verdict, r.stable() ? "yes" : "no",
                            r.finite ? "yes" : "no", std::to_string(r.rejected), std::to_string(state.rejected_steps),
                            std::to_string(r.indefinite),
-                           std::to_string(r.nonfinite), std::to_string(r.diverged), std::to_string(r.not_converged), Sci(r.max_energy_growth),
+                           std::to_string(r.nonfinite), std::to_string(r.diverged), std::to_string(r.not_converged),
+                           std::to_string(r.energy_growth), Sci(r.max_energy_growth),
                            Sci(r.max_speed), Sci(r.median_iterations), Sci(r.max_iterations),
                            Sci(r.max_finger_force), std::to_string(r.contact_steps)});
     csv.Row(row);
     table += head + (r.stable() ? verdict : "**" + verdict + "**") + " | " + Sci(r.max_energy_growth) + " | " +
-             std::to_string(r.rejected) + " | " + std::to_string(r.not_converged) + " | " +
+             std::to_string(r.rejected) + " | " + std::to_string(r.energy_growth) + " | " +
+             std::to_string(r.not_converged) + " | " +
              Fixed(r.median_iterations, 0) + "/" + Fixed(r.max_iterations, 0) + " | " + Fixed(r.max_speed, 3) + " | " +
              std::to_string(r.contact_steps) + "/" + std::to_string(r.steps) + " | " + Fixed(r.max_finger_force, 3) +
              " |\n";
@@ -330,8 +337,10 @@ int RunStability(const BenchOptions& options, const std::string& command) {
               "A cell is *stable* when positions, velocities and finger forces stay finite, the total energy never "
               "exceeds its start plus the fingers' work by more than " + Sci(100 * limits.energy_growth) +
               " % of m g L (L the rest diagonal), no vertex exceeds " + Sci(limits.max_speed) +
-              " m/s, and the solver rejected no step. *recovered*: bounded, but some steps were rejected "
-              "(kIndefinite, kNonFinite or kDiverged) and the solver carried on.\n\n" + summary + "\n" +
+              " m/s, and the solver rejected or corrected no step. *recovered*: bounded, but some steps were "
+              "rejected (kIndefinite, kNonFinite or kDiverged) or had their energy corrected by the solver's "
+              "energy guard (kEnergyGrowth, \"corrected\") and the solver carried on. *flagged*: the solver "
+              "rejected or corrected steps of the cell.\n\n" + summary + "\n" +
               (escaped > 0 ? "**" + std::to_string(escaped) + " cell(s) let a non-finite number escape.**\n\n"
                            : "No cell let a non-finite number reach the output.\n\n") +
               (unstable.empty() ? "" : "Cells that are not stable, with the facts the run recorded about them:\n\n" +

@@ -63,6 +63,7 @@ CellResult RunCell(const sim::Model& model, sim::State& state, long steps, const
       case sim::StepStatus::kIndefinite: ++r.indefinite; break;
       case sim::StepStatus::kNonFinite: ++r.nonfinite; break;
       case sim::StepStatus::kDiverged: ++r.diverged; break;
+      case sim::StepStatus::kEnergyGrowth: ++r.energy_growth; break;
     }
     const bool rejected = sim::Rejected(status);
     if (rejected) ++r.rejected;
@@ -96,9 +97,9 @@ CellResult RunCell(const sim::Model& model, sim::State& state, long steps, const
   } else if (nonfinite_seen) {
     r.verdict = Verdict::kNonFiniteFlagged;
   } else if (beyond) {
-    r.verdict = r.rejected > 0 ? Verdict::kUnstableFlagged : Verdict::kUnstableUnflagged;
+    r.verdict = r.flagged() > 0 ? Verdict::kUnstableFlagged : Verdict::kUnstableUnflagged;
   } else {
-    r.verdict = r.rejected > 0 ? Verdict::kRecovered : Verdict::kStable;
+    r.verdict = r.flagged() > 0 ? Verdict::kRecovered : Verdict::kStable;
   }
   return r;
 }

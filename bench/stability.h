@@ -1,7 +1,8 @@
 // The stability harness: steps one scene for a bounded number of steps and says whether it
 // stayed stable, by energy (the step is dissipative: total energy may grow only by the work
 // the fingers do), by speed, and by finiteness of everything that reaches the output (positions,
-// velocities, finger forces), and whether the solver itself flagged the trouble.
+// velocities, finger forces), and whether the solver itself flagged the trouble (a rejected
+// step, or a step its energy guard corrected: kEnergyGrowth).
 #pragma once
 
 #include <functional>
@@ -19,9 +20,9 @@ struct CellLimits {
 };
 
 enum class Verdict {
-  kStable,             // finite, bounded energy and speed, no rejected step
-  kRecovered,          // finite and bounded, but the solver rejected (and recovered from) steps
-  kUnstableFlagged,    // energy or speed beyond the bound; the solver rejected some steps
+  kStable,             // finite, bounded energy and speed, no rejected or corrected step
+  kRecovered,          // finite and bounded, but the solver rejected or corrected (and recovered from) steps
+  kUnstableFlagged,    // energy or speed beyond the bound; the solver rejected or corrected some steps
   kUnstableUnflagged,  // energy or speed beyond the bound; the solver never said so
   kNonFiniteFlagged,   // a non-finite number appeared, and every step after it was rejected
   kNonFiniteEscaped,   // a non-finite number reached the output after a step that said kOk
@@ -33,6 +34,8 @@ struct CellResult {
   double sim_time = 0.0;      // s actually advanced (rejected steps do not advance)
   bool finite = true;         // x, v and finger forces finite after every step
   long rejected = 0, indefinite = 0, nonfinite = 0, diverged = 0, not_converged = 0;
+  long energy_growth = 0;  // steps the solver's energy guard corrected (kEnergyGrowth, taken)
+  long flagged() const { return rejected + energy_growth; }
   double max_energy_growth = 0.0;  // max over steps of (E - E0 - W_fingers) / (m |g| L)
   double max_speed = 0.0;          // m/s
   double median_iterations = 0.0, max_iterations = 0.0;

@@ -37,6 +37,7 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
     for (const sim::FingerState& f : state.fingers) touching += static_cast<double>(f.contacts.size());
     t.contacts.push_back(touching);
     if (status == sim::StepStatus::kNotConverged) ++t.not_converged;
+    if (status == sim::StepStatus::kEnergyGrowth) ++t.energy_corrected;
     if (sim::Rejected(status)) ++t.rejected;
     if (progress && (k & 15) == 0) progress(k + 1);
   }

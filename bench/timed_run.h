@@ -14,6 +14,7 @@ struct StepTimes {
   std::vector<double> iterations;  // PCG iterations per step
   std::vector<double> contacts;    // vertices touching a fingertip, per step
   long not_converged = 0, rejected = 0;
+  long energy_corrected = 0;  // kEnergyGrowth: taken after the energy guard corrected them
 };
 
 // Steps `warmup` untimed steps, then `steps` timed ones (fingers follow their paths).

@@ -135,7 +135,7 @@ Result<nlohmann::json> RunProbe(const sim::Material& material, Probe probe, cons
   std::vector<nlohmann::json> positions(nf, nlohmann::json::array()), forces(nf, nlohmann::json::array());
   std::vector<double> peak_normal(nf, 0.0), peak_force(nf, 0.0);
   double drag_sum = 0.0;  // stroke: the force against the motion while the finger slides
-  long drag_steps = 0, pinched_steps = 0, not_converged = 0;
+  long drag_steps = 0, pinched_steps = 0, not_converged = 0, energy_corrected = 0;
   int max_iterations = 0;
 
   for (int step = 0; step < steps; ++step) {
@@ -145,6 +145,7 @@ Result<nlohmann::json> RunProbe(const sim::Material& material, Probe probe, cons
     sim::SetFingersFromPaths(*model, state);  // centre at the step's start, mean velocity over it
     const sim::StepStatus status = sim::Step(*model, state);
     if (status == sim::StepStatus::kNotConverged) ++not_converged;
+    if (status == sim::StepStatus::kEnergyGrowth) ++energy_corrected;
     max_iterations = std::max(max_iterations, state.last_solve.iterations);
     for (size_t k = 0; k < nf; ++k) {
       const auto& f = state.fingers[k];
@@ -192,7 +193,8 @@ Result<nlohmann::json> RunProbe(const sim::Material& material, Probe probe, cons
       {"weight_N", model->total_mass() * script.gravity.norm()},
       {"steps", steps},
       {"rejected_steps", state.rejected_steps},
-      {"not_converged_steps", not_converged}};
+      {"not_converged_steps", not_converged},
+      {"energy_corrected_steps", energy_corrected}};
   nlohmann::json notes = nlohmann::json::array();
   notes.push_back(std::string("probe '") + ToString(probe) + "' on a 10 x 10 cm swatch, " +
                   std::to_string(kResolution) + " x " + std::to_string(kResolution) +

@@ -189,6 +189,10 @@ int main(int argc, char** argv) {
                 100.0 * report["balance"]["relative"].get<double>());
   }
   if (summary.rejected > 0) std::printf("WARNING: %ld steps were rejected (see last_status)\n", summary.rejected);
+  if (summary.energy_corrected > 0) {
+    std::printf("WARNING: %ld steps had their energy corrected by the solver's energy guard (energy_growth)\n",
+                summary.energy_corrected);
+  }
 
   if (!output.empty()) {
     std::ofstream out(output);

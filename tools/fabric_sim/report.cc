@@ -28,6 +28,7 @@ nlohmann::json BuildReport(const std::string& scene_path, const sim::Model& mode
   r["reached_rest"] = summary.reached_rest;
   r["last_status"] = sim::ToString(state.last_status);
   r["rejected_steps"] = summary.rejected;
+  r["energy_corrected_steps"] = summary.energy_corrected;
 
   nlohmann::json positions = nlohmann::json::array();
   for (int i = 0; i < model.num_vertices; ++i) positions.push_back(Vec(state.x.segment<3>(3 * i)));

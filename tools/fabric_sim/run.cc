@@ -56,6 +56,7 @@ RunSummary RunScene(const sim::Model& model, sim::State& state, const RunOptions
     summary.step_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     summary.iterations.push_back(state.last_solve.iterations);
     if (status == sim::StepStatus::kNotConverged) ++summary.not_converged;
+    if (status == sim::StepStatus::kEnergyGrowth) ++summary.energy_corrected;
     if (sim::Rejected(status)) ++summary.rejected;
     ++summary.steps;
     if (summary.steps % summary.finger_sample_every == 0) {

@@ -25,6 +25,7 @@ struct RunSummary {
   std::vector<int> iterations;   // PCG iterations of each step
   long not_converged = 0;
   long rejected = 0;
+  long energy_corrected = 0;  // kEnergyGrowth: taken, after the solver's energy guard corrected them
   // per finger, sampled every `finger_sample_every` steps: time and force on the finger
   int finger_sample_every = 10;
   std::vector<std::vector<std::array<double, 4>>> finger_force;
