@@ -337,9 +337,11 @@ int ReleasePullingContacts(const Model& model, State& state) noexcept {
     // the pull a contact may exert for one step: what it pressed with, or what stops the
     // vertex's own motion relative to the finger; up to twice that it is the one-step lag of
     // the release at the end of the step (ordinary lift-offs pull up to about 1.2 times it),
-    // beyond it the cloth is being dragged
+    // beyond it the cloth is being dragged. A contact caught ahead has not touched yet: if it
+    // pulls at all, the vertex would not have met the finger
     const double bound =
-        kDragFactor * std::max(vc.normal_force, model.mass[i] * (state.v.segment<3>(3 * i) - cm.velocity).norm() / h);
+        vc.ahead ? 0.0
+                 : kDragFactor * std::max(vc.normal_force, model.mass[i] * (state.v.segment<3>(3 * i) - cm.velocity).norm() / h);
     double pull = 0.0;
     if (vc.kind == ContactKind::kSingle) {
       pull = -vc.normal[vc.mask == 1 ? 0 : 1].dot(f);

@@ -20,7 +20,8 @@ void ApplyContactFilter(const Model& model, State& state) noexcept;
 // After a solve, from its state.reaction (before FinishContacts): a contact can only push, and
 // the one whose normal reaction pulls the cloth towards the finger more than twice as hard as it
 // pressed on it the step before, or as it takes to stop the vertex against the finger
-// (m |v - v_f| / h), drags the cloth with the finger instead of letting go (a stuck vertex behind a finger that
+// (m |v - v_f| / h), or a contact caught ahead of a fast finger that pulls at all, drags the
+// cloth with the finger instead of letting go (a stuck vertex behind a finger that
 // starts to sweep, a finger lifting faster than a stiff cloth can follow). The one that pulls
 // the most beyond its bound is let go for this step: its filter is made free, its prescribed
 // velocity change and friction are removed (from state.rhs too), and it leaves the contact
