@@ -5,6 +5,7 @@
 #include "allocation_counter.h"
 
 #include "fabric/sim/contact.h"
+#include "stability_cells.h"
 #include "test_scenes.h"
 
 
@@ -34,6 +35,40 @@ TEST(Allocation, StepAllocatesNothingOverAThousandSteps) {
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(contact_steps, 100);
   EXPECT_TRUE(s.x.allFinite());
+}
+
+TEST(Allocation, TheEnergyGuardAndTheContactBoundsAllocateNothing) {
+  // each of their paths: the rescue (slivers at a low PCG cap), the damping (a stiff, light
+  // cloth at 5 ms), the contact let go within the step and the vertex caught ahead of a fast
+  // finger (the stiff sweep)
+  struct Case {
+    SceneSpec spec;
+    long steps;
+  };
+  const Case cases[] = {{testing::SliverCell(1e-5, false, 40), 120},
+                        {testing::BaseCell(1e6, 1e-8, 0.05, 5e-3), 30},
+                        {testing::SweepCell(1e5, 2.0, 1e-3), 60}};
+  EnergyGuardStats total;
+  long ahead = 0;
+  for (const Case& c : cases) {
+    const Model m = testing::CompileOrDie(c.spec);
+    State s = MakeState(m);
+    fabric::testing::StartCountingAllocations();
+    for (long k = 0; k < c.steps; ++k) {
+      SetFingersFromPaths(m, s);
+      Step(m, s);
+      for (int i : s.contact_vertices) ahead += s.contact[i].ahead ? 1 : 0;
+    }
+    const long allocations = fabric::testing::StopCountingAllocations();
+    EXPECT_EQ(allocations, 0);
+    total.rescued += s.guard.rescued;
+    total.damped += s.guard.damped;
+    total.released_contacts += s.guard.released_contacts;
+  }
+  EXPECT_GT(total.rescued, 0);
+  EXPECT_GT(total.damped, 0);
+  EXPECT_GT(total.released_contacts, 0);
+  EXPECT_GT(ahead, 0);
 }
 
 TEST(Allocation, TheCounterSeesAnAllocation) {
