@@ -12,8 +12,10 @@
 namespace fabric::sim {
 namespace {
 
-// a pinned cloth with a fingertip pressing into it and then stroking it: pins (S = 0), sliding
-// contacts (S = I - n n') and stuck ones (S = 0 with a prescribed z)
+// a pinned cloth with a fingertip pressing into it while it strokes: pins (S = 0), sliding
+// contacts (S = I - n n') and stuck ones (S = 0 with a prescribed z). The finger is slow (0.18
+// m/s): a fast one is caught ahead of the cloth (contact.cc), a yes/no decision on a threshold
+// that round-off can flip, after which two solvers follow different, equally valid paths.
 SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double omega) {
   auto spec = testing::GridScene(0.1, 0.1, 12, 12, testing::ClothMaterial(true));
   testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
@@ -29,7 +31,7 @@ SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double 
   f.radius = 0.008;
   f.friction_static = 0.4;
   f.friction_kinetic = 0.3;
-  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.02, {0.06, 0.06, -0.006}}, {0.12, {0.07, 0.06, -0.03}}};
+  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.16, {0.064, 0.06, -0.02}}};
   spec.fingers = {f};
   return spec;
 }
@@ -56,7 +58,7 @@ class Preconditioner : public ::testing::TestWithParam<double> {};
 
 TEST_P(Preconditioner, SsorAndBlockJacobiAgreeWithCholmodThroughContact) {
   const double omega = GetParam();
-  constexpr int kSteps = 120;
+  constexpr int kSteps = 160;
   const Outcome ref = RunSteps(PressAndStroke(LinearSolverType::kCholmod, PreconditionerType::kSsor, omega), kSteps);
   const Outcome ssor = RunSteps(PressAndStroke(LinearSolverType::kPcg, PreconditionerType::kSsor, omega), kSteps);
   const Outcome jacobi = RunSteps(PressAndStroke(LinearSolverType::kPcg, PreconditionerType::kBlockJacobi, omega), kSteps);

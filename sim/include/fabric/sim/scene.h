@@ -47,6 +47,16 @@ struct SolverOptions {
   // figure-8 scene at 32² to 128² (PCG iterations against ω = 1: 24 vs 26 at equal or lower
   // error, 29 vs 39, 52 vs 83)
   double ssor_omega = 1.5;
+  // The energy guard of the step (step.h): a step whose total energy grows by more than the
+  // constraints' work and a small budget is corrected and reported as kEnergyGrowth.
+  bool energy_guard = true;
+  // PCG iterations the guard may add, beyond max_iterations, to an unconverged step whose
+  // energy grew (0: none, go straight to damping).
+  int rescue_iterations = 1000;
+  // Contacts that would pull the cloth towards the finger harder than they pressed on it (or
+  // than it takes to stop the vertex against the finger) are let go within the step and the
+  // step is solved again (contact.h). Off: they are let go only for the next step.
+  bool release_pulling_contacts = true;
 
   bool IsValid(std::string* error) const;
   // the preconditioner the PCG really uses: SSOR is sequential, two threads use block Jacobi
