@@ -176,11 +176,12 @@ std::vector<Cell> Matrix(bool quick, double tol, long steps) {
     double gap;
     bool row;
   };
-  // ValidateMesh refuses triangles of quality below 1e-3 (the 1e-6 m slivers, 1.3e-4): the
-  // 1e-5 m ones (1.3e-3) are the thinnest it accepts
+  // ValidateMesh refuses triangles of quality below 1e-3 (the 1e-6 m slivers, 1.3e-4): a 1e-5 m
+  // column (1.3e-3) and 2e-5 m row and column (their crossing makes triangles twice as thin)
+  // are about the thinnest it accepts
   const MeshCase meshes[] = {{"sliver column, gap 1e-4 m", 1e-4, false},
                              {"sliver column, gap 1e-5 m", 1e-5, false},
-                             {"sliver row+column, 1e-5 m cells", 1e-5, true},
+                             {"sliver row+column, 2e-5 m cells", 2e-5, true},
                              {"sliver column, gap 1e-6 m", 1e-6, false},
                              {"sliver row+column, 1e-6 m cells", 1e-6, true},
                              {"sliver column, gap 1e-9 m", 1e-9, false},

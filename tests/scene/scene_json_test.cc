@@ -32,6 +32,21 @@ TEST(SceneJson, ReadsTheDocumentedExample) {
   EXPECT_EQ(spec->solver.max_iterations, 100);
 }
 
+TEST(SceneJson, ReadsTheEnergyGuardOptions) {
+  auto j = Example();
+  auto spec = SceneFromJson(j, ".");
+  ASSERT_TRUE(spec.ok()) << spec.error();
+  EXPECT_TRUE(spec->solver.energy_guard);  // on unless the scene says otherwise
+  j["solver"]["energy_guard"] = false;
+  j["solver"]["rescue_iterations"] = 250;
+  spec = SceneFromJson(j, ".");
+  ASSERT_TRUE(spec.ok()) << spec.error();
+  EXPECT_FALSE(spec->solver.energy_guard);
+  EXPECT_EQ(spec->solver.rescue_iterations, 250);
+  j["solver"]["rescue_iterations"] = -1;
+  EXPECT_FALSE(SceneFromJson(j, ".").ok());
+}
+
 void ExpectError(nlohmann::json j, const std::string& fragment) {
   auto spec = SceneFromJson(j, ".");
   ASSERT_FALSE(spec.ok()) << "accepted: " << j.dump();
