@@ -158,7 +158,7 @@ void DetectContacts(const Model& model, State& state) noexcept {
       if (r2 < r * r || kept) {
         mask |= static_cast<std::uint8_t>(1 << k);
         vc.normal[k] = OutwardNormal(d);
-      } else {
+      } else if (const double reach = r + model.dt * state.fingers[k].velocity.norm(); r2 < reach * reach) {
         // outside now, but the finger's own motion would carry it more than the slack inside
         // within the step: projected onto the surface next step, it would gain the elastic
         // energy ½ d' K_ii d (d the move, K_ii its stiffness block of the last step) without
