@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -152,6 +153,62 @@ TEST(HapticLoop, NonFiniteSolveSendsZeroFlagsItAndRecoversTheState) {
     EXPECT_TRUE(r.force[0].allFinite());
     EXPECT_LE(r.force[0].norm(), HapticOptions{}.guard.max_force);
   }
+}
+
+TEST(HapticLoop, AnEnergyCorrectedStepSendsZeroAndFlagsItButKeepsTheState) {
+  // a column of slivers 1e-5 m wide at the real-time cap of 20 PCG iterations: the capped solves
+  // pump energy into the cloth and the solver's energy guard corrects steps (kEnergyGrowth)
+  sim::SceneSpec spec;
+  auto grid = sim::MakeGrid(0.2, 0.2, 16, 16);
+  ASSERT_TRUE(grid.ok());
+  spec.mesh = grid.value();
+  for (int j = 0; j < 16; ++j) spec.mesh.positions[7 + 16 * j].x() = spec.mesh.positions[8 + 16 * j].x() - 1e-5;
+  spec.material.density = 0.2;
+  spec.material.stretch = {500.0, 400.0, 40.0, 0.3};
+  spec.material.bend = sim::BendingRigidity{1.5e-5, 1.2e-5};
+  for (sim::GridEdge e : {sim::GridEdge::kXMinus, sim::GridEdge::kYMinus}) {
+    for (int v : sim::GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
+  }
+  std::sort(spec.pinned.begin(), spec.pinned.end());
+  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
+  spec.solver.tolerance = 1e-4;
+  HapticOptions options;
+  options.max_solver_iterations = 20;
+  FakeLink link;
+  SpscQueue<TickRecord> queue(1 << 12);
+  auto created = HapticLoop::Create(spec, options, &link, &queue);
+  ASSERT_TRUE(created.ok()) << created.error();
+  HapticLoop& loop = **created;
+  std::int64_t now = 1000 * kMs;
+  std::uint32_t seq = 0;
+  std::vector<TickRecord> records;
+  for (int i = 0; i < 400; ++i) {
+    const double t = i * 1e-3;
+    link.PushDevice(DeviceAt(seq++, Wiggle(t) + Eigen::Vector3d(0.05, 0.05, 0.0), WiggleRate(t)));
+    loop.Tick(now);
+    now += kMs;
+    TickRecord r;
+    while (queue.Pop(r)) records.push_back(r);
+  }
+  long corrected = 0, rendered = 0;
+  for (const TickRecord& r : records) {
+    const bool energy = r.step_status == static_cast<std::int32_t>(sim::StepStatus::kEnergyGrowth);
+    EXPECT_EQ(energy, (r.flags & kHostEnergyCorrected) != 0) << r.tick;
+    if (!energy) {
+      rendered += r.force[0].norm() > 0.0 ? 1 : 0;
+      continue;
+    }
+    ++corrected;
+    for (int k = 0; k < kNumFingers; ++k) {
+      EXPECT_EQ(r.force[k], Eigen::Vector3d::Zero()) << r.tick;  // nothing of that step is sent
+      EXPECT_EQ(r.cloth[k], Eigen::Vector3d::Zero()) << r.tick;  // nor fed to the proxies
+    }
+  }
+  EXPECT_GT(corrected, 0) << "the guard never fired: the reproduction is stale";
+  EXPECT_GT(rendered, 0);
+  EXPECT_EQ(loop.stats().energy_corrected_steps, corrected);
+  EXPECT_EQ(loop.stats().rejected_steps, 0);  // taken, not rejected: the state is kept
+  EXPECT_TRUE(loop.mutable_state_for_test().x.allFinite());
 }
 
 TEST(HapticLoop, FakeLinkDropsDuplicatesAndReordersAndOnlyNewerPacketsAreActedOn) {
