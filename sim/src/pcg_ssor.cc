@@ -106,7 +106,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   return ok;
 }
 
-SolveStats SolvePcgSsor(const Model& model, State& state) noexcept {
+SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) noexcept {
   Eigen::VectorXd& dv = state.dv;
   Eigen::VectorXd& r = state.pcg_r;  // r̃
   Eigen::VectorXd& p = state.pcg_c;  // search direction p̃
@@ -144,7 +144,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state) noexcept {
   const double v_floor = std::max(model.solver.velocity_tolerance, 1e-12);
   const double stop = std::max(tol2 * delta0, model.total_mass() * v_floor * v_floor);
   int k = 0;
-  while (delta > stop && k < model.solver.max_iterations) {
+  while (delta > stop && k < max_iterations) {
     // q̃ = Ã p̃ = t + E⁻¹ (p̃ - G t),  t = E⁻ᵀ p̃
     BackwardSweep(model, state, p, t);
     ForwardSweep(model, state, p, &t, q);
@@ -186,9 +186,14 @@ bool BuildPreconditioner(const Model& model, State& state) noexcept {
                                                                             : BuildBlockJacobi(model, state);
 }
 
+SolveStats SolvePcg(const Model& model, State& state, int max_iterations) noexcept {
+  return model.solver.effective_preconditioner() == PreconditionerType::kSsor
+             ? SolvePcgSsor(model, state, max_iterations)
+             : SolvePcgBlockJacobi(model, state, max_iterations);
+}
+
 SolveStats SolvePcg(const Model& model, State& state) noexcept {
-  return model.solver.effective_preconditioner() == PreconditionerType::kSsor ? SolvePcgSsor(model, state)
-                                                                            : SolvePcgBlockJacobi(model, state);
+  return SolvePcg(model, state, model.solver.max_iterations);
 }
 
 }  // namespace fabric::sim::internal

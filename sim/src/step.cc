@@ -162,17 +162,10 @@ StepStatus GuardEnergy(const Model& model, State& state, double e0, double e0_sc
   if (status == StepStatus::kNotConverged && UsesPcg(model) && model.solver.rescue_iterations > 0) {
     state.trial_dv = state.dv;
     const SolveStats first = state.last_solve;
-    int used = 0;
-    bool ok = true;
-    while (used < model.solver.rescue_iterations) {
-      const SolveStats s = internal::SolvePcg(model, state);
-      used += std::max(s.iterations, 1);
-      if (s.indefinite || !AllFinite(state.dv)) {
-        ok = false;
-        break;
-      }
-      if (s.converged) break;
-    }
+    // one long run: restarting CG every max_iterations would throw its Krylov space away
+    const SolveStats s = internal::SolvePcg(model, state, model.solver.rescue_iterations);
+    const int used = s.iterations;
+    const bool ok = !s.indefinite && AllFinite(state.dv);
     if (!ok) {
       state.dv = state.trial_dv;  // keep the first solve
       state.last_solve = first;

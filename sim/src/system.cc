@@ -131,7 +131,7 @@ void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
 
 }  // namespace
 
-SolveStats SolvePcgBlockJacobi(const Model& model, State& state) noexcept {
+SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterations) noexcept {
   const int nv = model.num_vertices;
   Eigen::VectorXd& dv = state.dv;
   Eigen::VectorXd& r = state.pcg_r;
@@ -182,7 +182,7 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state) noexcept {
   const double floor = model.total_mass() * v_floor * v_floor;
   const double stop = std::max(tol2 * delta0, floor);
   int k = 0;
-  while (delta > stop && k < model.solver.max_iterations) {
+  while (delta > stop && k < max_iterations) {
     // q = S A c;  c'q
     ParallelFor(state, nv, [&](int begin, int end, int part) {
       double d = 0.0;

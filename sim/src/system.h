@@ -129,7 +129,9 @@ bool BuildSsor(const Model& model, State& state) noexcept;
 // state.dv (warm start already in it) from state.rhs and state.z, with the preconditioner
 // BuildPreconditioner made.
 SolveStats SolvePcg(const Model& model, State& state) noexcept;
-SolveStats SolvePcgBlockJacobi(const Model& model, State& state) noexcept;
-SolveStats SolvePcgSsor(const Model& model, State& state) noexcept;
+// the same with another iteration cap (the energy guard's rescue)
+SolveStats SolvePcg(const Model& model, State& state, int max_iterations) noexcept;
+SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterations) noexcept;
+SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) noexcept;
 
 }  // namespace fabric::sim::internal
