@@ -170,7 +170,7 @@ void DetectContacts(const Model& model, State& state) noexcept {
         // vertex that far faithfully either) it is left to come inside, as before.
         const Eigen::Vector3d end = xi - state.fingers[k].center - model.dt * state.fingers[k].velocity;
         const double depth = r - end.norm();
-        if (depth > kKeepSlack * r && depth < kAheadSpacing * state.vertex_spacing[i]) {
+        if (depth > kKeepSlack * r && depth < kAheadSpacing * model.vertex_spacing[i]) {
           const Eigen::Vector3d move = depth * OutwardNormal(end);
           double stiffness = move.dot(MembraneDiagonal(model, state, i) * move);
           if (model.components.bending) stiffness += model.bending.diag[i] * move.squaredNorm();

@@ -1,15 +1,15 @@
 #include "fabric/sim/energy.h"
 
+#include "energy_guard.h"
 #include "fabric/sim/membrane.h"
 
 namespace fabric::sim {
 
 Energies ComputeEnergies(const Model& model, const State& state) {
   Energies e;
-  for (int i = 0; i < model.num_vertices; ++i) {
-    e.kinetic += 0.5 * model.mass[i] * state.v.segment<3>(3 * i).squaredNorm();
-    e.gravitational -= model.mass[i] * model.gravity.dot(state.x.segment<3>(3 * i));
-  }
+  e.kinetic = internal::KineticEnergy(model, state.v);
+  e.gravitational = internal::GravitationalEnergy(model, state.x);
+  e.bending = internal::BendingEnergy(model, state.x);
   for (int t = 0; t < model.num_triangles; ++t) {
     const MembraneElement& el = model.elements[t];
     Vector9d x;
@@ -17,14 +17,6 @@ Energies ComputeEnergies(const Model& model, const State& state) {
     const Matrix32d R =
         PolarRotation(el, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), state.rotation[t]);
     e.membrane += MembraneEnergy(el, R, x);
-  }
-  if (model.components.bending) {
-    const ScalarCsr& k = model.bending;
-    for (int i = 0; i < model.num_vertices; ++i) {
-      for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
-        e.bending += 0.5 * k.value[s] * state.x.segment<3>(3 * i).dot(state.x.segment<3>(3 * k.col[s]));
-      }
-    }
   }
   return e;
 }

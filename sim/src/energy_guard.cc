@@ -101,8 +101,8 @@ double RefreshAroundContacts(const Model& model, State& state) noexcept {
   const Eigen::VectorXd& x = state.x;
   double delta = 0.0;
   for (int i : state.contact_vertices) {
-    for (int s = state.vertex_triangle_start[i]; s < state.vertex_triangle_start[i + 1]; ++s) {
-      const int t = state.vertex_triangles[s];
+    for (int s = model.vertex_triangle_start[i]; s < model.vertex_triangle_start[i + 1]; ++s) {
+      const int t = model.vertex_triangles[s];
       if (state.triangle_stamp[t] == stamp) continue;
       state.triangle_stamp[t] = stamp;
       const MembraneElement& el = model.elements[t];
@@ -129,20 +129,6 @@ double RefreshAroundContacts(const Model& model, State& state) noexcept {
     }
   }
   return delta;
-}
-
-void BuildVertexTriangles(const Model& model, State& state) {
-  const int nv = model.num_vertices;
-  state.vertex_triangle_start.assign(nv + 1, 0);
-  for (const MembraneElement& el : model.elements) {
-    for (int v : el.v) ++state.vertex_triangle_start[v + 1];
-  }
-  for (int i = 0; i < nv; ++i) state.vertex_triangle_start[i + 1] += state.vertex_triangle_start[i];
-  state.vertex_triangles.assign(state.vertex_triangle_start[nv], 0);
-  std::vector<int> fill(state.vertex_triangle_start.begin(), state.vertex_triangle_start.end() - 1);
-  for (int t = 0; t < model.num_triangles; ++t) {
-    for (int v : model.elements[t].v) state.vertex_triangles[fill[v]++] = t;
-  }
 }
 
 }  // namespace fabric::sim::internal

@@ -1,7 +1,7 @@
 // The energies the step's energy guard needs, evaluated over the preallocated state (private to
-// sim). They are the terms of fabric::sim::ComputeEnergies (energy.h), split so that the step
-// pays only for what it does not know yet: the rotations the forces just computed are reused,
-// and the polar rotations at the end of a step are kept for the next step's forces.
+// sim). They are the terms of fabric::sim::ComputeEnergies (energy.h uses them), split so that
+// the step pays only for what it does not know yet: the rotations the forces just computed are
+// reused, and the polar rotations at the end of a step are kept for the next step's forces.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,8 +36,5 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
 // state.rotation is what ComputeForces(kRecompute) would compute) and returns the change of
 // the membrane and bending energy from guard_x to state.x.
 double RefreshAroundContacts(const Model& model, State& state) noexcept;
-
-// Builds the vertex-to-triangle lists of state (MakeState).
-void BuildVertexTriangles(const Model& model, State& state);
 
 }  // namespace fabric::sim::internal

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fabric/sim/bending.h"
 #include "fabric/sim/membrane.h"
@@ -163,6 +164,26 @@ Result<Model> Compile(const SceneSpec& spec) {
   for (auto& el : m.elements) {
     for (int a = 0; a < 3; ++a) {
       for (int b = 0; b < 3; ++b) el.slot[3 * a + b] = m.pattern.block[FindSlot(m.pattern, el.v[a], el.v[b])];
+    }
+  }
+
+  // triangles around each vertex, and the shortest rest edge there
+  m.vertex_triangle_start.assign(m.num_vertices + 1, 0);
+  for (const auto& tri : m.triangles) {
+    for (int v : tri) ++m.vertex_triangle_start[v + 1];
+  }
+  for (int i = 0; i < m.num_vertices; ++i) m.vertex_triangle_start[i + 1] += m.vertex_triangle_start[i];
+  m.vertex_triangles.assign(m.vertex_triangle_start[m.num_vertices], 0);
+  std::vector<int> fill(m.vertex_triangle_start.begin(), m.vertex_triangle_start.end() - 1);
+  m.vertex_spacing.assign(m.num_vertices, std::numeric_limits<double>::infinity());
+  for (int t = 0; t < m.num_triangles; ++t) {
+    const auto& tri = m.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      m.vertex_triangles[fill[tri[k]]++] = t;
+      const int a = tri[k], b = tri[(k + 1) % 3];
+      const double l = (m.rest_positions[a] - m.rest_positions[b]).norm();
+      m.vertex_spacing[a] = std::min(m.vertex_spacing[a], l);
+      m.vertex_spacing[b] = std::min(m.vertex_spacing[b], l);
     }
   }
 

@@ -1,8 +1,5 @@
 #include "fabric/sim/state.h"
 
-#include <algorithm>
-#include <limits>
-
 #include "cholmod_solver.h"
 #include "energy_guard.h"
 #include "worker_pair.h"
@@ -74,15 +71,6 @@ State MakeState(const Model& model) {
       s.fingers[k].grip = model.fingers[k].grip;
     }
     s.contact.assign(nv, VertexContact{});
-    s.vertex_spacing.assign(nv, std::numeric_limits<double>::infinity());
-    for (const auto& t : model.triangles) {
-      for (int k = 0; k < 3; ++k) {
-        const int a = t[k], b = t[(k + 1) % 3];
-        const double l = (model.rest_positions[a] - model.rest_positions[b]).norm();
-        s.vertex_spacing[a] = std::min(s.vertex_spacing[a], l);
-        s.vertex_spacing[b] = std::min(s.vertex_spacing[b], l);
-      }
-    }
     s.contact_vertices.reserve(nv);
     s.friction = Eigen::VectorXd::Zero(n);
     SetFingersFromPaths(model, s);
@@ -96,7 +84,6 @@ State MakeState(const Model& model) {
   s.trial_dv = Eigen::VectorXd::Zero(n);
   s.trial_rotation = s.rotation;
   s.triangle_stamp.assign(model.num_triangles, 0);
-  internal::BuildVertexTriangles(model, s);
   if (model.solver.threads == 2) s.workers = std::make_shared<internal::WorkerPair>();
 #if FABRIC_WITH_SUITESPARSE
   if (model.solver.linear_solver == LinearSolverType::kCholmod) {

@@ -45,6 +45,17 @@ bool SameVector(const Eigen::VectorXd& a, const Eigen::VectorXd& b) noexcept {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
 }
 
+// True when the step solves with the CHOLMOD reference instead of the PCG.
+bool UsesCholmod(const Model& model, const State& state) noexcept {
+#if FABRIC_WITH_SUITESPARSE
+  return model.solver.linear_solver == LinearSolverType::kCholmod && state.cholmod;
+#else
+  (void)model;
+  (void)state;
+  return false;
+#endif
+}
+
 // Solves A dv = b under the filter with the solver the model asks for; dv holds the warm start.
 StepStatus Solve(const Model& model, State& state) noexcept {
   StepStatus status = StepStatus::kOk;
@@ -52,7 +63,7 @@ StepStatus Solve(const Model& model, State& state) noexcept {
   if (!definite || !AllFinite(state.rhs)) {
     status = definite ? StepStatus::kNonFinite : StepStatus::kIndefinite;
 #if FABRIC_WITH_SUITESPARSE
-  } else if (model.solver.linear_solver == LinearSolverType::kCholmod && state.cholmod) {
+  } else if (UsesCholmod(model, state)) {
     state.last_solve = SolveStats{};
     if (!state.cholmod->Solve(model, state)) {
       status = StepStatus::kIndefinite;
@@ -71,15 +82,6 @@ StepStatus Solve(const Model& model, State& state) noexcept {
     }
   }
   return status;
-}
-
-bool UsesPcg(const Model& model) noexcept {
-#if FABRIC_WITH_SUITESPARSE
-  return !(model.solver.linear_solver == LinearSolverType::kCholmod);
-#else
-  (void)model;
-  return true;
-#endif
 }
 
 // constraint reactions: λ = (I - S)(A dv - b), the force is λ / h
@@ -159,7 +161,7 @@ StepStatus GuardEnergy(const Model& model, State& state, double e0, double e0_sc
   ++g.fired;
 
   // 1. rescue: the PCG continued from its iterate
-  if (status == StepStatus::kNotConverged && UsesPcg(model) && model.solver.rescue_iterations > 0) {
+  if (status == StepStatus::kNotConverged && !UsesCholmod(model, state) && model.solver.rescue_iterations > 0) {
     state.trial_dv = state.dv;
     const SolveStats first = state.last_solve;
     // one long run: restarting CG every max_iterations would throw its Krylov space away

@@ -86,6 +86,12 @@ struct Model {
 
   std::vector<FingerSpec> fingers;     // fingertip spheres (empty: no contact code runs)
 
+  // the triangles around each vertex (CSR: those of vertex i are
+  // vertex_triangles[vertex_triangle_start[i] .. vertex_triangle_start[i + 1]))
+  std::vector<int> vertex_triangle_start;  // (nv + 1)
+  std::vector<int> vertex_triangles;       // (3 nt)
+  std::vector<double> vertex_spacing;      // shortest rest edge at each vertex, m (nv)
+
   std::vector<int> pinned;             // sorted vertex indices
   std::vector<std::uint8_t> is_pinned;  // (nv)
 

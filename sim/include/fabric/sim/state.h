@@ -118,7 +118,6 @@ struct State {
   std::vector<FingerState> fingers;
   std::vector<VertexContact> contact;  // (nv)
   std::vector<int> contact_vertices;   // vertices in contact this step (capacity nv)
-  std::vector<double> vertex_spacing;  // shortest rest edge at each vertex, m (nv)
   Eigen::VectorXd friction;            // kinetic friction on the cloth this step, N  (3 nv)
 
   SolveStats last_solve;
@@ -134,9 +133,6 @@ struct State {
   std::vector<long> triangle_stamp;  // (nt)
   std::vector<Eigen::Matrix<double, 3, 2>> trial_rotation;  // rotations at the trial positions (nt)
   Eigen::VectorXd trial_x, trial_v, trial_dv;  // the step before it is committed (3 nv)
-  // the triangles around each vertex (CSR), for the local work around the contacts
-  std::vector<int> vertex_triangle_start;  // (nv + 1)
-  std::vector<int> vertex_triangles;       // (3 nt)
 
   std::shared_ptr<CholmodSolver> cholmod;  // only for LinearSolverType::kCholmod
   // the PCG's second thread (solver.threads == 2). A copied State shares it: step copies one
