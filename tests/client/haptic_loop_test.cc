@@ -26,8 +26,9 @@ struct Fixture {
   std::unique_ptr<HapticLoop> loop;
   std::int64_t now = 1'000 * kMs;
 
-  explicit Fixture(HapticOptions options = {}) {
-    auto created = HapticLoop::Create(testing::SmallScene(), options, &link, &records);
+  explicit Fixture(HapticOptions options = {}) : Fixture(testing::SmallScene(), options) {}
+  Fixture(const sim::SceneSpec& spec, HapticOptions options) {
+    auto created = HapticLoop::Create(spec, options, &link, &records);
     EXPECT_TRUE(created.ok()) << (created.ok() ? "" : created.error());
     loop = std::move(created.value());
   }
@@ -158,38 +159,22 @@ TEST(HapticLoop, NonFiniteSolveSendsZeroFlagsItAndRecoversTheState) {
 TEST(HapticLoop, AnEnergyCorrectedStepSendsZeroAndFlagsItButKeepsTheState) {
   // a column of slivers 1e-5 m wide at the real-time cap of 20 PCG iterations: the capped solves
   // pump energy into the cloth and the solver's energy guard corrects steps (kEnergyGrowth)
-  sim::SceneSpec spec;
-  auto grid = sim::MakeGrid(0.2, 0.2, 16, 16);
-  ASSERT_TRUE(grid.ok());
-  spec.mesh = grid.value();
-  for (int j = 0; j < 16; ++j) spec.mesh.positions[7 + 16 * j].x() = spec.mesh.positions[8 + 16 * j].x() - 1e-5;
-  spec.material.density = 0.2;
+  sim::SceneSpec spec = testing::SmallScene(16, 0.2);
   spec.material.stretch = {500.0, 400.0, 40.0, 0.3};
   spec.material.bend = sim::BendingRigidity{1.5e-5, 1.2e-5};
-  for (sim::GridEdge e : {sim::GridEdge::kXMinus, sim::GridEdge::kYMinus}) {
-    for (int v : sim::GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
-  }
-  std::sort(spec.pinned.begin(), spec.pinned.end());
-  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
-  spec.solver.tolerance = 1e-4;
+  for (int j = 0; j < 16; ++j) spec.mesh.positions[7 + 16 * j].x() = spec.mesh.positions[8 + 16 * j].x() - 1e-5;
   HapticOptions options;
   options.max_solver_iterations = 20;
-  FakeLink link;
-  SpscQueue<TickRecord> queue(1 << 12);
-  auto created = HapticLoop::Create(spec, options, &link, &queue);
-  ASSERT_TRUE(created.ok()) << created.error();
-  HapticLoop& loop = **created;
-  std::int64_t now = 1000 * kMs;
+  Fixture f(spec, options);
   std::uint32_t seq = 0;
   std::vector<TickRecord> records;
   for (int i = 0; i < 400; ++i) {
     const double t = i * 1e-3;
-    link.PushDevice(DeviceAt(seq++, Wiggle(t) + Eigen::Vector3d(0.05, 0.05, 0.0), WiggleRate(t)));
-    loop.Tick(now);
-    now += kMs;
-    TickRecord r;
-    while (queue.Pop(r)) records.push_back(r);
+    f.link.PushDevice(DeviceAt(seq++, Wiggle(t) + Eigen::Vector3d(0.05, 0.05, 0.0), WiggleRate(t)));
+    f.Tick();
+    for (const TickRecord& r : f.Drain()) records.push_back(r);
   }
+  HapticLoop& loop = *f.loop;
   long corrected = 0, rendered = 0;
   for (const TickRecord& r : records) {
     const bool energy = r.step_status == static_cast<std::int32_t>(sim::StepStatus::kEnergyGrowth);
