@@ -42,24 +42,34 @@ double GuardBudget(const Model& model) noexcept {
 }
 
 double KineticEnergy(const Model& model, const Eigen::VectorXd& v) noexcept {
+  return KineticEnergy(model, v, 0, model.num_vertices);
+}
+double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
+  return GravitationalEnergy(model, x, 0, model.num_vertices);
+}
+double BendingEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
+  return BendingEnergy(model, x, 0, model.num_vertices);
+}
+
+double KineticEnergy(const Model& model, const Eigen::VectorXd& v, int begin, int end) noexcept {
   double e = 0.0;
-  for (int i = 0; i < model.num_vertices; ++i) e += model.mass[i] * v.segment<3>(3 * i).squaredNorm();
+  for (int i = begin; i < end; ++i) e += model.mass[i] * v.segment<3>(3 * i).squaredNorm();
   return 0.5 * e;
 }
 
-double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
+double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x, int begin, int end) noexcept {
   double e = 0.0;
-  for (int i = 0; i < model.num_vertices; ++i) e -= model.mass[i] * model.gravity.dot(x.segment<3>(3 * i));
+  for (int i = begin; i < end; ++i) e -= model.mass[i] * model.gravity.dot(x.segment<3>(3 * i));
   return e;
 }
 
-double BendingEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
+double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, int end) noexcept {
   if (!model.components.bending) return 0.0;
   // K_b is symmetric and its rows list their columns in increasing order: the diagonal, plus
   // twice the part right of it
   const ScalarCsr& k = model.bending;
   double diagonal = 0.0, upper = 0.0;
-  for (int i = 0; i < model.num_vertices; ++i) {
+  for (int i = begin; i < end; ++i) {
     const auto xi = x.segment<3>(3 * i);
     diagonal += k.diag[i] * xi.squaredNorm();
     Eigen::Vector3d kx = Eigen::Vector3d::Zero();
@@ -84,8 +94,14 @@ double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<do
 double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept {
+  return MembraneEnergyPolar(model, x, fallback, rotation, 0, model.num_triangles);
+}
+
+double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
+                           const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
+                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept {
   double e = 0.0;
-  for (int t = 0; t < model.num_triangles; ++t) {
+  for (int t = begin; t < end; ++t) {
     const MembraneElement& el = model.elements[t];
     const Vector9d xt = Gather(el, x);
     // exactly as ComputeForces(kRecompute) computes it, so that the next step can reuse it

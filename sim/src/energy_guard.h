@@ -21,6 +21,10 @@ double KineticEnergy(const Model& model, const Eigen::VectorXd& v) noexcept;
 double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x) noexcept;
 // ½ x' (K_b ⊗ I3) x (0 without bending)
 double BendingEnergy(const Model& model, const Eigen::VectorXd& x) noexcept;
+// The part of the vertex rows [begin, end) in the three above (their sums over all rows)
+double KineticEnergy(const Model& model, const Eigen::VectorXd& v, int begin, int end) noexcept;
+double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x, int begin, int end) noexcept;
+double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, int end) noexcept;
 // Membrane energy at x with the given rotations (one per triangle).
 double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation,
                           const Eigen::VectorXd& x) noexcept;
@@ -29,6 +33,10 @@ double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<do
 double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept;
+// the same over the triangles [begin, end)
+double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
+                           const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
+                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept;
 
 // The state left by the last step had its rotations computed by the guard (state.rotation at
 // state.guard_x). After DetectContacts moved the contact vertices from guard_x to state.x:

@@ -105,6 +105,52 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   return out;
 }
 
+// The two-thread split of the vertices and triangles. The separator is the narrowest index band
+// [a, b) such that nothing below a couples to anything from b on, balanced so that part 0 and
+// part 1 hold about as many vertices; for a grid numbered row by row it is the two or three rows
+// the bending stencil reaches. A mesh numbered so that no narrow band exists (a separator over
+// an eighth of the vertices) keeps everything in part 0: correct, one thread's speed.
+ThreadSplit MakeThreadSplit(const Model& m, bool two_threads) {
+  const int nv = m.num_vertices;
+  ThreadSplit split;
+  split.part0_end = split.part1_begin = split.vertex_half = nv;
+  for (int t = 0; t < m.num_triangles; ++t) split.triangles.push_back(t);
+  split.triangles_part0_end = split.triangles_part1_end = m.num_triangles;
+  split.blocks_part0_end = m.pattern.num_stored;
+  if (!two_threads || nv < 16) return split;
+
+  // reach[a]: one past the largest column any row below a couples to
+  std::vector<int> reach(nv + 1, 0);
+  for (int i = 0; i < nv; ++i) {
+    int far = m.pattern.col[m.pattern.row_start[i + 1] - 1];
+    if (!m.bending.row_start.empty()) far = std::max(far, m.bending.col[m.bending.row_start[i + 1] - 1]);
+    reach[i + 1] = std::max(reach[i], far + 1);
+  }
+  // the smallest a whose part 0 is at least part 1: a >= nv - max(reach[a], a)
+  int a = 1;
+  while (a < nv && a < nv - std::max(reach[a], a)) ++a;
+  const int b = std::max(reach[a], a);
+  if (8 * (b - a) <= nv && b < nv) {
+    split.part0_end = a;
+    split.part1_begin = b;
+  }
+
+  split.vertex_half = nv / 2;
+  std::vector<int> part0, part1, straddling;
+  for (int t = 0; t < m.num_triangles; ++t) {
+    const auto& tri = m.triangles[t];
+    const int lo = std::min({tri[0], tri[1], tri[2]}), hi = std::max({tri[0], tri[1], tri[2]});
+    (hi < split.vertex_half ? part0 : lo >= split.vertex_half ? part1 : straddling).push_back(t);
+  }
+  split.triangles = part0;
+  split.triangles.insert(split.triangles.end(), part1.begin(), part1.end());
+  split.triangles.insert(split.triangles.end(), straddling.begin(), straddling.end());
+  split.triangles_part0_end = static_cast<int>(part0.size());
+  split.triangles_part1_end = static_cast<int>(part0.size() + part1.size());
+  split.blocks_part0_end = m.pattern.block[m.pattern.diag[split.vertex_half]];
+  return split;
+}
+
 }  // namespace
 
 std::vector<std::string> Components::Names() const {
@@ -203,6 +249,7 @@ Result<Model> Compile(const SceneSpec& spec) {
     const CurvatureOperators ops = MakeCurvatureOperators(m);
     m.bending = ToScalarCsr(BendingHessian(m, ops, *spec.material.bend));
   }
+  m.split = MakeThreadSplit(m, m.solver.threads == 2);
   return m;
 }
 

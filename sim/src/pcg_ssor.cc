@@ -17,6 +17,7 @@
 
 #include <cmath>
 
+#include "parallel.h"
 #include "system.h"
 
 namespace fabric::sim::internal {
@@ -37,30 +38,125 @@ inline Eigen::Vector3d OffDiagonalRow(const Model& model, const State& state, co
   return sum;
 }
 
-// u = E⁻¹ w with w = src - G t (or w = src when t is null), forward over the vertices
-void ForwardSweep(const Model& model, const State& state, const Eigen::VectorXd& src,
-                  const Eigen::VectorXd* t, Eigen::VectorXd& u) noexcept {
-  for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Vector3d w = src.segment<3>(3 * i);
-    if (t) w -= state.diag_block[i] * t->segment<3>(3 * i);
-    u.segment<3>(3 * i) = state.precond[i] * (w - OffDiagonalRow<true>(model, state, u, i));
+// Σ A_ij x_j over the columns lo <= j < hi, j != i (a separator row's terms split at any column)
+Eigen::Vector3d OffDiagonalInColumns(const Model& model, const State& state, const Eigen::VectorXd& x, int i,
+                                     int lo, int hi) noexcept {
+  const BlockPattern& p = model.pattern;
+  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
+  for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+    const int j = p.col[k];
+    if (j == i || j < lo || j >= hi) continue;
+    const Eigen::Matrix3d& stored = state.stiffness_blocks[p.block[k]];
+    membrane += j < i ? Eigen::Vector3d(stored.transpose() * x.segment<3>(3 * j))
+                      : Eigen::Vector3d(stored * x.segment<3>(3 * j));
   }
+  Eigen::Vector3d sum = state.membrane_coeff * membrane;
+  if (!model.components.bending) return sum;
+  const ScalarCsr& kb = model.bending;
+  for (int k = kb.row_start[i]; k < kb.row_start[i + 1]; ++k) {
+    const int j = kb.col[k];
+    if (j != i && j >= lo && j < hi) sum += (state.bending_coeff * kb.value[k]) * x.segment<3>(3 * j);
+  }
+  return sum;
 }
 
-// t = E⁻ᵀ p, backward over the vertices
-void BackwardSweep(const Model& model, const State& state, const Eigen::VectorXd& p, Eigen::VectorXd& t) noexcept {
-  for (int i = model.num_vertices - 1; i >= 0; --i) {
-    t.segment<3>(3 * i) = state.precond[i] * (p.segment<3>(3 * i) - OffDiagonalRow<false>(model, state, t, i));
-  }
+// The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
+// descending (at once, on two threads), then the separator ascending; the backward sweep in the
+// reverse order. A row's "earlier" terms are those of the vertices visited before it: for part 0
+// its lower part, for part 1 its upper part (part 1 runs backwards), for a separator row all of
+// part 0 and part 1 and the separator rows below it.
+
+// One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j)
+template <typename Earlier>
+inline void ForwardRow(const State& state, const Eigen::VectorXd& src, const Eigen::VectorXd* t,
+                       Eigen::VectorXd& u, int i, Earlier&& earlier) noexcept {
+  Eigen::Vector3d w = src.segment<3>(3 * i);
+  if (t) w -= state.diag_block[i] * t->segment<3>(3 * i);
+  u.segment<3>(3 * i) = state.precond[i] * (w - earlier(i));
 }
 
-// x' G x
-double GNorm2(const State& state, const Eigen::VectorXd& x) noexcept {
-  double d = 0.0;
-  for (int i = 0; i < static_cast<int>(state.diag_block.size()); ++i) {
-    d += x.segment<3>(3 * i).dot(state.diag_block[i] * x.segment<3>(3 * i));
+// u = E⁻¹ w with w = src - G t (or w = src when t is null), over one part; returns Σ y_i·u_i
+// (y null: 0)
+double ForwardPart(const Model& model, const State& state, int part, const Eigen::VectorXd& src,
+                   const Eigen::VectorXd* t, Eigen::VectorXd& u, const Eigen::VectorXd* y) noexcept {
+  const ThreadSplit& s = model.split;
+  double dot = 0.0;
+  if (part == 0) {
+    for (int i = 0; i < s.part0_end; ++i) {
+      ForwardRow(state, src, t, u, i, [&](int r) { return OffDiagonalRow<true>(model, state, u, r); });
+      if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
+    }
+  } else {
+    for (int i = model.num_vertices - 1; i >= s.part1_begin; --i) {
+      ForwardRow(state, src, t, u, i, [&](int r) { return OffDiagonalRow<false>(model, state, u, r); });
+      if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
+    }
   }
-  return d;
+  return dot;
+}
+double ForwardSeparator(const Model& model, const State& state, const Eigen::VectorXd& src,
+                        const Eigen::VectorXd* t, Eigen::VectorXd& u, const Eigen::VectorXd* y) noexcept {
+  const ThreadSplit& s = model.split;
+  const int nv = model.num_vertices;
+  double dot = 0.0;
+  for (int i = s.part0_end; i < s.part1_begin; ++i) {
+    ForwardRow(state, src, t, u, i, [&](int r) {
+      return Eigen::Vector3d(OffDiagonalInColumns(model, state, u, r, 0, r) +
+                             OffDiagonalInColumns(model, state, u, r, s.part1_begin, nv));
+    });
+    if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
+  }
+  return dot;
+}
+
+// t = E⁻ᵀ p, one row: first p_i = z_i + β p_i when a direction update is pending (z null: none),
+// then t_i = P_i (p_i - Σ_later A_ij t_j); returns p_i·t_i
+template <typename Later>
+inline double BackwardRow(const State& state, Eigen::VectorXd& p, const Eigen::VectorXd* z, double beta,
+                          Eigen::VectorXd& t, int i, Later&& later) noexcept {
+  if (z) p.segment<3>(3 * i) = z->segment<3>(3 * i) + beta * p.segment<3>(3 * i);
+  t.segment<3>(3 * i) = state.precond[i] * (p.segment<3>(3 * i) - later(i));
+  return p.segment<3>(3 * i).dot(t.segment<3>(3 * i));
+}
+
+double BackwardSeparator(const Model& model, const State& state, Eigen::VectorXd& p, const Eigen::VectorXd* z,
+                         double beta, Eigen::VectorXd& t) noexcept {
+  const ThreadSplit& s = model.split;
+  double dot = 0.0;
+  for (int i = s.part1_begin - 1; i >= s.part0_end; --i) {
+    dot += BackwardRow(state, p, z, beta, t, i,
+                       [&](int r) { return OffDiagonalInColumns(model, state, t, r, r + 1, s.part1_begin); });
+  }
+  return dot;
+}
+double BackwardPart(const Model& model, const State& state, int part, Eigen::VectorXd& p, const Eigen::VectorXd* z,
+                    double beta, Eigen::VectorXd& t) noexcept {
+  const ThreadSplit& s = model.split;
+  double dot = 0.0;
+  if (part == 0) {
+    for (int i = s.part0_end - 1; i >= 0; --i) {
+      dot += BackwardRow(state, p, z, beta, t, i, [&](int r) { return OffDiagonalRow<false>(model, state, t, r); });
+    }
+  } else {
+    for (int i = s.part1_begin; i < model.num_vertices; ++i) {
+      dot += BackwardRow(state, p, z, beta, t, i, [&](int r) { return OffDiagonalRow<true>(model, state, t, r); });
+    }
+  }
+  return dot;
+}
+
+// u = E⁻¹ src over the whole cloth; returns u' G u
+double ForwardSweep(const Model& model, const State& state, const Eigen::VectorXd& src, Eigen::VectorXd& u) noexcept {
+  double part[2];
+  RunParts(state, [&](int k) { part[k] = ForwardPart(model, state, k, src, nullptr, u, nullptr); });
+  ForwardSeparator(model, state, src, nullptr, u, nullptr);
+  double d[2];
+  ParallelFor(state, model.num_vertices, [&](int begin, int end, int k) {
+    double sum = 0.0;
+    for (int i = begin; i < end; ++i) sum += u.segment<3>(3 * i).dot(state.diag_block[i] * u.segment<3>(3 * i));
+    d[k] = sum;
+  });
+  return state.workers ? d[0] + d[1] : d[0];
 }
 
 // The inverse of a symmetric 3x3 matrix by cofactors, false unless it is positive definite
@@ -84,58 +180,68 @@ bool InvertSpd(const Eigen::Matrix3d& m, Eigen::Matrix3d& inverse) noexcept {
 bool BuildSsor(const Model& model, State& state) noexcept {
   const double omega = model.solver.ssor_omega;
   const double g_scale = (2.0 - omega) / omega;
-  bool ok = true;
-  for (int i = 0; i < model.num_vertices; ++i) {
-    Eigen::Matrix3d a = state.membrane_coeff * MembraneDiagonal(model, state, i);
-    a.diagonal().array() += model.mass[i];
-    if (model.components.bending) a.diagonal().array() += state.bending_coeff * model.bending.diag[i];
-    // S A S + (I - S) and its inverse; a free vertex (most of them) has S = I
-    const bool free = state.filter[i] == FilterKind::kFree;
-    const Eigen::Matrix3d s = free ? Eigen::Matrix3d::Identity() : FilterMatrix(state, i);
-    const Eigen::Matrix3d sas = free ? a : Eigen::Matrix3d(s * a * s);
-    Eigen::Matrix3d inverse;
-    if (!InvertSpd(free ? sas : Eigen::Matrix3d(sas + (Eigen::Matrix3d::Identity() - s)), inverse)) {
-      ok = false;
-      state.precond[i].setZero();
-      state.diag_block[i].setZero();
-      continue;
+  bool ok[2] = {true, true};
+  ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
+    for (int i = begin; i < end; ++i) {
+      Eigen::Matrix3d a = state.membrane_coeff * MembraneDiagonal(model, state, i);
+      a.diagonal().array() += model.mass[i];
+      if (model.components.bending) a.diagonal().array() += state.bending_coeff * model.bending.diag[i];
+      // S A S + (I - S) and its inverse; a free vertex (most of them) has S = I
+      const bool free = state.filter[i] == FilterKind::kFree;
+      const Eigen::Matrix3d s = free ? Eigen::Matrix3d::Identity() : FilterMatrix(state, i);
+      const Eigen::Matrix3d sas = free ? a : Eigen::Matrix3d(s * a * s);
+      Eigen::Matrix3d inverse;
+      if (!InvertSpd(free ? sas : Eigen::Matrix3d(sas + (Eigen::Matrix3d::Identity() - s)), inverse)) {
+        ok[part] = false;
+        state.precond[i].setZero();
+        state.diag_block[i].setZero();
+        continue;
+      }
+      state.precond[i] = free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s);
+      state.diag_block[i] = g_scale * sas;
     }
-    state.precond[i] = free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s);
-    state.diag_block[i] = g_scale * sas;
-  }
-  return ok;
+  });
+  return ok[0] && ok[1];
 }
 
 SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) noexcept {
   Eigen::VectorXd& dv = state.dv;
   Eigen::VectorXd& r = state.pcg_r;  // r̃
   Eigen::VectorXd& p = state.pcg_c;  // search direction p̃
-  Eigen::VectorXd& q = state.pcg_q;  // Ã p̃
+  Eigen::VectorXd& u = state.pcg_q;  // E⁻¹ (p̃ - G t), then z̃ = G r̃
   Eigen::VectorXd& t = state.pcg_s;  // E⁻ᵀ p̃, and scratch
   const int nv = model.num_vertices;
 
   // prescribed part (I - S) z, and b' = S (b - A (I - S) z), the residual of a zero guess
-  ZeroGuessResidual(model, state, q, t);
-  // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
-  ForwardSweep(model, state, t, nullptr, r);
-  const double delta0 = GNorm2(state, r);
-  // dv = S dv_warm + (I - S) z;  r = S (b - A dv), r̃ = E⁻¹ r
+  ZeroGuessResidual(model, state, u, t);
+  // dv = S dv_warm + (I - S) z
   ApplyFilter(state, dv);
-  dv += q;
-  for (int i = 0; i < nv; ++i) {
-    t.segment<3>(3 * i) = Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i));
-  }
-  ForwardSweep(model, state, t, nullptr, r);
+  dv += u;
+  // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
+  const double delta0 = ForwardSweep(model, state, t, r);
+  // r = S (b - A dv), r̃ = E⁻¹ r
+  ParallelFor(state, nv, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      t.segment<3>(3 * i) = Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i));
+    }
+  });
+  ForwardSweep(model, state, t, r);
 
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
-  // z̃ = G r̃, p̃ = z̃
-  double delta = 0.0;
-  for (int i = 0; i < nv; ++i) {
-    const Eigen::Vector3d zi = state.diag_block[i] * r.segment<3>(3 * i);
-    p.segment<3>(3 * i) = zi;
-    delta += r.segment<3>(3 * i).dot(zi);
-  }
+  // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
+  double partial[2];
+  auto sum = [&] { return state.workers ? partial[0] + partial[1] : partial[0]; };
+  ParallelFor(state, nv, [&](int begin, int end, int k) {
+    double d = 0.0;
+    for (int i = begin; i < end; ++i) {
+      const Eigen::Vector3d zi = state.diag_block[i] * r.segment<3>(3 * i);
+      p.segment<3>(3 * i) = zi;
+      d += r.segment<3>(3 * i).dot(zi);
+    }
+    partial[k] = d;
+  });
+  double delta = sum();
   if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
     stats.indefinite = true;
     return stats;
@@ -144,15 +250,18 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   const double v_floor = std::max(model.solver.velocity_tolerance, 1e-12);
   const double stop = std::max(tol2 * delta0, model.total_mass() * v_floor * v_floor);
   int k = 0;
+  double beta = 0.0;
   while (delta > stop && k < max_iterations) {
-    // q̃ = Ã p̃ = t + E⁻¹ (p̃ - G t),  t = E⁻ᵀ p̃
-    BackwardSweep(model, state, p, t);
-    ForwardSweep(model, state, p, &t, q);
-    double pq = 0.0;
-    for (int i = 0; i < nv; ++i) {
-      q.segment<3>(3 * i) += t.segment<3>(3 * i);
-      pq += p.segment<3>(3 * i).dot(q.segment<3>(3 * i));
-    }
+    // p̃ = z̃ + β p̃ (from the second iteration on, row by row inside the backward sweep), and
+    // q̃ = Ã p̃ = t + u,  t = E⁻ᵀ p̃,  u = E⁻¹ (p̃ - G t);  p̃'q̃ = p̃'t + p̃'u
+    const Eigen::VectorXd* z = k > 0 ? &u : nullptr;
+    double pq = BackwardSeparator(model, state, p, z, beta, t);
+    double part[2];
+    RunParts(state, [&](int m) {
+      part[m] = BackwardPart(model, state, m, p, z, beta, t);
+      part[m] += ForwardPart(model, state, m, p, &t, u, &p);
+    });
+    pq += part[0] + part[1] + ForwardSeparator(model, state, p, &t, u, &p);
     if (!(pq > 0.0)) {  // loss of positive definiteness (or NaN)
       stats.iterations = k;
       stats.final_residual = std::sqrt(std::max(delta, 0.0));
@@ -160,19 +269,21 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
       return stats;
     }
     const double alpha = delta / pq;
-    // dv += α t;  r̃ -= α q̃;  δ = r̃' G r̃
-    double delta_new = 0.0;
-    for (int i = 0; i < nv; ++i) {
-      dv.segment<3>(3 * i) += alpha * t.segment<3>(3 * i);
-      const Eigen::Vector3d ri = r.segment<3>(3 * i) - alpha * q.segment<3>(3 * i);
-      r.segment<3>(3 * i) = ri;
-      // z̃_i = G_i r̃_i, kept in q (no longer needed) for the direction update
-      q.segment<3>(3 * i) = state.diag_block[i] * ri;
-      delta_new += ri.dot(q.segment<3>(3 * i));
-    }
-    const double beta = delta_new / delta;
+    // dv += α t;  r̃ -= α q̃;  z̃ = G r̃ (into u, read row by row first);  δ = r̃' z̃
+    ParallelFor(state, nv, [&](int begin, int end, int m) {
+      double d = 0.0;
+      for (int i = begin; i < end; ++i) {
+        dv.segment<3>(3 * i) += alpha * t.segment<3>(3 * i);
+        const Eigen::Vector3d ri = r.segment<3>(3 * i) - alpha * (u.segment<3>(3 * i) + t.segment<3>(3 * i));
+        r.segment<3>(3 * i) = ri;
+        u.segment<3>(3 * i) = state.diag_block[i] * ri;
+        d += ri.dot(u.segment<3>(3 * i));
+      }
+      partial[m] = d;
+    });
+    const double delta_new = sum();
+    beta = delta_new / delta;
     delta = delta_new;
-    p = q + beta * p;
     ++k;
   }
   stats.iterations = k;
@@ -182,12 +293,12 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
 }
 
 bool BuildPreconditioner(const Model& model, State& state) noexcept {
-  return model.solver.effective_preconditioner() == PreconditionerType::kSsor ? BuildSsor(model, state)
+  return model.solver.preconditioner == PreconditionerType::kSsor ? BuildSsor(model, state)
                                                                             : BuildBlockJacobi(model, state);
 }
 
 SolveStats SolvePcg(const Model& model, State& state, int max_iterations) noexcept {
-  return model.solver.effective_preconditioner() == PreconditionerType::kSsor
+  return model.solver.preconditioner == PreconditionerType::kSsor
              ? SolvePcgSsor(model, state, max_iterations)
              : SolvePcgBlockJacobi(model, state, max_iterations);
 }

@@ -57,7 +57,7 @@ State MakeState(const Model& model) {
   s.filter_q.assign(nv, Eigen::Vector3d::Zero());
   s.z = Eigen::VectorXd::Zero(n);
   s.precond.assign(nv, Eigen::Matrix3d::Identity());
-  if (model.solver.effective_preconditioner() == PreconditionerType::kSsor) {
+  if (model.solver.preconditioner == PreconditionerType::kSsor) {
     s.diag_block.assign(nv, Eigen::Matrix3d::Zero());
   }
   s.pcg_r = Eigen::VectorXd::Zero(n);

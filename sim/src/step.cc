@@ -9,6 +9,7 @@
 #include "energy_guard.h"
 #include "fabric/config.h"
 #include "fabric/sim/forces.h"
+#include "parallel.h"
 #include "system.h"
 
 namespace fabric::sim {
@@ -112,12 +113,19 @@ struct EndEnergy {
 
 // Energy at the trial end, with the polar rotations there (stored in state.trial_rotation).
 EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
-  EndEnergy e;
-  e.elastic = internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation) +
-              internal::BendingEnergy(model, state.trial_x);
-  e.total = e.elastic + internal::KineticEnergy(model, state.trial_v) +
-            internal::GravitationalEnergy(model, state.trial_x);
-  return e;
+  // halves of the triangles and of the vertices, on two threads when the state has a worker
+  EndEnergy part[2];
+  internal::RunParts(state, [&](int k) {
+    const int nt = model.num_triangles, nv = model.num_vertices;
+    const int t_begin = k == 0 ? 0 : nt / 2, t_end = k == 0 ? nt / 2 : nt;
+    const int v_begin = k == 0 ? 0 : nv / 2, v_end = k == 0 ? nv / 2 : nv;
+    part[k].elastic =
+        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t_begin, t_end) +
+        internal::BendingEnergy(model, state.trial_x, v_begin, v_end);
+    part[k].total = part[k].elastic + internal::KineticEnergy(model, state.trial_v, v_begin, v_end) +
+                    internal::GravitationalEnergy(model, state.trial_x, v_begin, v_end);
+  });
+  return EndEnergy{part[0].elastic + part[1].elastic, part[0].total + part[1].total};
 }
 
 // The energy guard, after the solve and the reactions, before FinishContacts. Backward Euler

@@ -1,6 +1,6 @@
 #include "system.h"
 
-#include "worker_pair.h"
+#include "parallel.h"
 
 #include <cmath>
 
@@ -13,8 +13,13 @@ void AddMembraneProduct(const Model& model, const State& state, double scale,
 
 void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& x,
                        Eigen::VectorXd& y) noexcept {
+  AddBendingProduct(model, scale, x, y, 0, model.num_vertices);
+}
+
+void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                       int begin, int end) noexcept {
   const ScalarCsr& k = model.bending;
-  for (int i = 0; i < model.num_vertices; ++i) {
+  for (int i = begin; i < end; ++i) {
     y.segment<3>(3 * i) += scale * BendingTerms(k, x, k.row_start[i], k.row_start[i + 1]);
   }
 }
@@ -25,15 +30,17 @@ void AddVelocityTerms(const Model& model, State& state) noexcept {
   const double tau_m = model.components.membrane_damping ? model.material.damping.stretch : 0.0;
   const double tau_b = model.components.bending_damping ? model.material.damping.bend : 0.0;
   const Eigen::VectorXd& v = state.v;
-  for (int i = 0; i < model.num_vertices; ++i) {
-    const Eigen::Vector3d km = MembraneRow(model, state, v, i);
-    state.rhs.segment<3>(3 * i) -= state.membrane_coeff * km;
-    state.force.segment<3>(3 * i) -= tau_m * km;
-    if (!bending) continue;
-    const Eigen::Vector3d kbv = BendingTerms(kb, v, kb.row_start[i], kb.row_start[i + 1]);
-    state.rhs.segment<3>(3 * i) -= state.bending_coeff * kbv;
-    state.force.segment<3>(3 * i) -= tau_b * kbv;
-  }
+  ParallelFor(state, model.num_vertices, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      const Eigen::Vector3d km = MembraneRow(model, state, v, i);
+      state.rhs.segment<3>(3 * i) -= state.membrane_coeff * km;
+      state.force.segment<3>(3 * i) -= tau_m * km;
+      if (!bending) continue;
+      const Eigen::Vector3d kbv = BendingTerms(kb, v, kb.row_start[i], kb.row_start[i + 1]);
+      state.rhs.segment<3>(3 * i) -= state.bending_coeff * kbv;
+      state.force.segment<3>(3 * i) -= tau_b * kbv;
+    }
+  });
 }
 
 void ComputeReactions(const Model& model, State& state) noexcept {
@@ -114,22 +121,6 @@ bool BuildBlockJacobi(const Model& model, State& state) noexcept {
   }
   return ok;
 }
-
-namespace {
-
-
-// runs fn(begin, end, part) over the vertices, split in two when the state has a worker
-template <typename Fn>
-void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
-  if (!state.workers) {
-    fn(0, n, 0);
-    return;
-  }
-  auto half = [&](int part) { part == 0 ? fn(0, n / 2, 0) : fn(n / 2, n, 1); };
-  state.workers->Run(half);
-}
-
-}  // namespace
 
 SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterations) noexcept {
   const int nv = model.num_vertices;

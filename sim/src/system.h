@@ -21,9 +21,11 @@ void ComputeReactions(const Model& model, State& state) noexcept;
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
                     Eigen::VectorXd& y) noexcept;
 
-// y += scale * (K_b ⊗ I3) x
+// y += scale * (K_b ⊗ I3) x, on all rows or on the vertex rows [begin, end)
 void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& x,
                        Eigen::VectorXd& y) noexcept;
+void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                       int begin, int end) noexcept;
 
 // y += scale * K_m x (the assembled membrane stiffness blocks)
 void AddMembraneProduct(const Model& model, const State& state, double scale,

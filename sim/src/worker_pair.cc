@@ -4,7 +4,7 @@ namespace fabric::sim::internal {
 namespace {
 
 // about 20 µs of polling before the helper sleeps, and before the caller yields
-constexpr int kSpins = 20000;
+constexpr int kSpins = 200000;
 
 inline void Relax() noexcept {
 #if defined(__x86_64__) || defined(__i386__)

@@ -88,12 +88,5 @@ TEST(PreconditionerOptions, RelaxationOutsideTheOpenIntervalIsRefused) {
   EXPECT_TRUE(o.IsValid(&error));
 }
 
-TEST(PreconditionerOptions, TwoThreadsUseBlockJacobi) {
-  SolverOptions o;
-  EXPECT_EQ(o.effective_preconditioner(), PreconditionerType::kSsor);
-  o.threads = 2;
-  EXPECT_EQ(o.effective_preconditioner(), PreconditionerType::kBlockJacobi);
-}
-
 }  // namespace
 }  // namespace fabric::sim

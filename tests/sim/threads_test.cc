@@ -1,6 +1,9 @@
-// The two-thread solve computes the same step as the single-thread one, up to the order of the
-// dot products' partial sums: a few ulps per iteration, which can end a solve one iteration
-// sooner or later, so the runs agree to the solver's tolerance rather than bit for bit.
+// The two-thread step computes the same step as the single-thread one. With block Jacobi the
+// two differ only in the order of the dot products' partial sums: a few ulps per iteration,
+// which can end a solve one iteration sooner or later. With SSOR the two threads sweep the
+// vertices in another order (Model::split), a different preconditioner of the same system, so
+// the runs agree to the solver's tolerance. The split itself is checked: its parts share no
+// block of A and its triangle groups write disjoint rows.
 #include <gtest/gtest.h>
 
 #include "fabric/sim/contact.h"
@@ -9,12 +12,12 @@
 namespace fabric::sim {
 namespace {
 
-State PressAndRun(int threads, int steps) {
+State PressAndRun(int threads, int steps, PreconditionerType preconditioner) {
   auto spec = testing::GridScene(0.2, 0.2, 24, 24, testing::ClothMaterial(true));
   testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
   spec.material.damping = {0.002, 0.002};
   spec.solver.threads = threads;
-  spec.solver.preconditioner = PreconditionerType::kBlockJacobi;  // the one both thread counts run
+  spec.solver.preconditioner = preconditioner;
   spec.solver.tolerance = 1e-8;
   spec.solver.velocity_tolerance = 1e-9;
   spec.solver.max_iterations = 1000;
@@ -32,16 +35,69 @@ State PressAndRun(int threads, int steps) {
   return s;
 }
 
-TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithinRoundOff) {
-  const State one = PressAndRun(1, 150), two = PressAndRun(2, 150);
+// position_tolerance: of the cloth size
+void ExpectSameRun(PreconditionerType preconditioner, double position_tolerance) {
+  const State one = PressAndRun(1, 150, preconditioner), two = PressAndRun(2, 150, preconditioner);
   const double scale = one.x.cwiseAbs().maxCoeff();
   const double dx = (one.x - two.x).cwiseAbs().maxCoeff();
   const double dv = (one.v - two.v).cwiseAbs().maxCoeff();
-  std::printf("threads 1 vs 2 after 150 steps: max |dx| %.3g m, max |dv| %.3g m/s\n", dx, dv);
-  // stated tolerance: 1e-9 of the cloth size in position, 1e-7 m/s in velocity
-  EXPECT_LT(dx, 1e-9 * scale);
+  std::printf("%s, threads 1 vs 2 after 150 steps: max |dx| %.3g m, max |dv| %.3g m/s\n", ToString(preconditioner),
+              dx, dv);
+  EXPECT_LT(dx, position_tolerance * scale);
   EXPECT_LT(dv, 1e-7);
   EXPECT_EQ(one.fingers[0].contacts.size(), two.fingers[0].contacts.size());
+}
+
+// stated tolerances: 1e-7 m/s in velocity, and in position 1e-9 of the cloth size for block
+// Jacobi (round-off: 9.9e-12 m measured) and 1e-8, the PCG tolerance, for SSOR (another
+// preconditioner: 4.8e-10 m measured)
+TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithBlockJacobi) {
+  ExpectSameRun(PreconditionerType::kBlockJacobi, 1e-9);
+}
+
+TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithSsor) { ExpectSameRun(PreconditionerType::kSsor, 1e-8); }
+
+TEST(Threads, SplitPartsShareNoBlockAndTheSeparatorIsNarrow) {
+  auto spec = testing::GridScene(0.2, 0.2, 32, 32, testing::ClothMaterial(true));
+  spec.solver.threads = 2;
+  const Model m = testing::CompileOrDie(spec);
+  const ThreadSplit& s = m.split;
+  const int nv = m.num_vertices;
+  // balanced, with a separator of a few grid rows (the bending stencil reaches two rows)
+  EXPECT_GT(s.part0_end, 0);
+  EXPECT_LE(s.part0_end, s.part1_begin);
+  EXPECT_LT(s.part1_begin, nv);
+  EXPECT_LE(s.part1_begin - s.part0_end, 4 * 32);
+  EXPECT_LE(std::abs(s.part0_end - (nv - s.part1_begin)), 32);
+  auto part = [&](int i) { return i < s.part0_end ? 0 : i >= s.part1_begin ? 1 : 2; };
+  for (int i = 0; i < nv; ++i) {
+    for (int k = m.pattern.row_start[i]; k < m.pattern.row_start[i + 1]; ++k) {
+      EXPECT_EQ(part(i) + part(m.pattern.col[k]) == 1, false) << "membrane block " << i << ", " << m.pattern.col[k];
+    }
+    for (int k = m.bending.row_start[i]; k < m.bending.row_start[i + 1]; ++k) {
+      EXPECT_EQ(part(i) + part(m.bending.col[k]) == 1, false) << "bending entry " << i << ", " << m.bending.col[k];
+    }
+  }
+  // the force loop's groups: every triangle once; part 0's below vertex_half, part 1's above
+  ASSERT_EQ(static_cast<int>(s.triangles.size()), m.num_triangles);
+  std::vector<int> seen(m.num_triangles, 0);
+  for (int k = 0; k < m.num_triangles; ++k) {
+    const auto& tri = m.triangles[s.triangles[k]];
+    ++seen[s.triangles[k]];
+    for (int v : tri) {
+      if (k < s.triangles_part0_end) EXPECT_LT(v, s.vertex_half);
+      if (k >= s.triangles_part0_end && k < s.triangles_part1_end) EXPECT_GE(v, s.vertex_half);
+    }
+  }
+  for (int t = 0; t < m.num_triangles; ++t) EXPECT_EQ(seen[t], 1) << t;
+  EXPECT_LT(m.num_triangles - s.triangles_part1_end, m.num_triangles / 8);  // few straddle
+}
+
+TEST(Threads, OneThreadKeepsEverythingInPartZero) {
+  const Model m = testing::CompileOrDie(testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true)));
+  EXPECT_EQ(m.split.part0_end, m.num_vertices);
+  EXPECT_EQ(m.split.part1_begin, m.num_vertices);
+  EXPECT_EQ(m.split.triangles_part0_end, m.num_triangles);
 }
 
 }  // namespace

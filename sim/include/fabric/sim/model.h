@@ -51,6 +51,26 @@ struct ScalarCsr {
   std::vector<int> lower_end, upper_begin;  // (n)
 };
 
+// How a step splits its work over two threads (solver.threads == 2). With one thread, part 0
+// holds everything and the other ranges are empty.
+struct ThreadSplit {
+  // Vertex index ranges: part 0 [0, part0_end), the separator [part0_end, part1_begin), part 1
+  // [part1_begin, nv). No block of A (membrane or bending) couples part 0 with part 1, so the
+  // SSOR sweeps visit both parts at once, part 0 ascending and part 1 descending, and then the
+  // separator (a few grid rows) on one thread.
+  int part0_end = 0;
+  int part1_begin = 0;
+  // The force loop: the triangles with every vertex below vertex_half (part 0), those with
+  // every vertex at or above it (part 1), then those that straddle it (after both, on one
+  // thread). Part 0 and part 1 write disjoint force rows and stiffness blocks.
+  int vertex_half = 0;
+  std::vector<int> triangles;  // (nt) in that order
+  int triangles_part0_end = 0;
+  int triangles_part1_end = 0;
+  // the first stored block of row vertex_half: the blocks below it are part 0's to clear
+  int blocks_part0_end = 0;
+};
+
 // Which force terms and features a model was built with: a scene pays only for these.
 struct Components {
   bool membrane = true;
@@ -83,6 +103,8 @@ struct Model {
   // Bending: the constant Hessian K_b of the quadratic bending energy ½ x' (K_b ⊗ I3) x,
   // in N/m. Empty (no rows) when the scene has no bending.
   ScalarCsr bending;
+
+  ThreadSplit split;
 
   std::vector<FingerSpec> fingers;     // fingertip spheres (empty: no contact code runs)
 

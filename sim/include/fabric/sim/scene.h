@@ -59,10 +59,6 @@ struct SolverOptions {
   bool release_pulling_contacts = true;
 
   bool IsValid(std::string* error) const;
-  // the preconditioner the PCG really uses: SSOR is sequential, two threads use block Jacobi
-  PreconditionerType effective_preconditioner() const {
-    return threads == 2 ? PreconditionerType::kBlockJacobi : preconditioner;
-  }
 };
 
 struct SceneSpec {

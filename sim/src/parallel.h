@@ -1,0 +1,32 @@
+// The step's data-parallel loops over the two parts of Model::split (private to sim): on the
+// State's second thread when it has one, else one after the other on this one.
+#pragma once
+
+#include "fabric/sim/state.h"
+#include "worker_pair.h"
+
+namespace fabric::sim::internal {
+
+// Calls fn(0) and fn(1), at once when the state has a worker.
+template <typename Fn>
+void RunParts(const State& state, Fn&& fn) noexcept {
+  if (!state.workers) {
+    fn(0);
+    fn(1);
+    return;
+  }
+  state.workers->Run(fn);
+}
+
+// Runs fn(begin, end, part) over [0, n), split in two halves when the state has a worker.
+template <typename Fn>
+void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
+  if (!state.workers) {
+    fn(0, n, 0);
+    return;
+  }
+  auto half = [&](int part) { part == 0 ? fn(0, n / 2, 0) : fn(n / 2, n, 1); };
+  state.workers->Run(half);
+}
+
+}  // namespace fabric::sim::internal
