@@ -28,7 +28,7 @@ namespace {
 std::string PreconditionerName(int threads) {
   sim::SolverOptions solver;
   solver.threads = threads;
-  return sim::ToString(solver.effective_preconditioner());
+  return sim::ToString(solver.preconditioner);
 }
 
 }  // namespace
