@@ -50,6 +50,11 @@ add_subdirectory(server)
 if(FABRIC_BUILD_CLIENT)
   add_subdirectory(client)
 endif()
+# fabric-bench's stability cells (bench/cells), which the sim tests run too: built with either,
+# so that the sim tests do not need the bench
+if(FABRIC_BUILD_TESTS OR (FABRIC_BUILD_TOOLS AND FABRIC_BUILD_BENCH))
+  add_subdirectory(bench/cells)
+endif()
 if(FABRIC_BUILD_TOOLS)
   add_subdirectory(tools)
   # fabric-bench reuses fabric-sim's run library (fabric_sim_run)

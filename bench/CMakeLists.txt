@@ -24,6 +24,7 @@ add_library(fabric_bench_lib
 target_include_directories(fabric_bench_lib PUBLIC .)
 # timed_run.cc replays the step's PCG solve through sim's private system.h (sim/src)
 target_include_directories(fabric_bench_lib PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
-target_link_libraries(fabric_bench_lib PUBLIC fabric::sim fabric_sim_run fabric_closed_forms PRIVATE fabric_warnings)
+target_link_libraries(fabric_bench_lib PUBLIC fabric::sim fabric_sim_run fabric_closed_forms fabric_stability_cells
+                      PRIVATE fabric_warnings)
 add_executable(fabric-bench main.cc)
 target_link_libraries(fabric-bench PRIVATE fabric_bench_lib fabric_warnings)

@@ -1,7 +1,6 @@
 // stability: stiff and extreme cases on a small grid, each run for a bounded number of steps
 // through the stability harness (stability.h).
 #include <cmath>
-#include <cstdio>
 #include <map>
 
 #include "fabric/sim/state.h"
@@ -10,6 +9,7 @@
 #include "report.h"
 #include "scenes.h"
 #include "stability.h"
+#include "stability_cells.h"
 
 namespace fabric::bench {
 
@@ -35,105 +35,6 @@ struct Cell {
   sim::SceneSpec spec;
 };
 
-constexpr int kN = 16;
-
-sim::Material StabilityMaterial(double k, double b, double rho) {
-  sim::Material m;
-  m.density = rho;
-  m.stretch = {k, 0.8 * k, 0.08 * k, 0.3};
-  m.bend = sim::BendingRigidity{b, 0.8 * b};
-  m.damping = {0.002, 0.01};
-  return m;
-}
-
-// vertex (7, 7) of the 16² grid, near the centre: contact is per vertex, so a fingertip (8 mm)
-// placed between vertices 13 mm apart would touch nothing
-const Eigen::Vector3d kVertex77(7 * 0.2 / (kN - 1), 7 * 0.2 / (kN - 1), 0.0);
-
-// the figure-8 layout: pinned x- and y-, a fingertip rising 5 mm into vertex (7, 7) from below
-sim::SceneSpec BaseScene(double k, double b, double rho, double dt, double tol) {
-  ClothOptions co;
-  co.n = kN;
-  co.dt = dt;
-  co.tolerance = tol;
-  sim::SceneSpec spec = PaperCloth(co);
-  spec.material = StabilityMaterial(k, b, rho);
-  spec.fingers[0].path = {{0.0, kVertex77 + Eigen::Vector3d(0, 0, -0.010)},
-                          {0.2, kVertex77 + Eigen::Vector3d(0, 0, -0.003)}};
-  return spec;
-}
-
-// all four edges pinned, a fingertip pressed 5 mm from above, then swept along the vertex row
-// j = 7 at `speed` (its footprint in the cloth plane, 7.4 mm, always covers a vertex of the row)
-sim::SceneSpec SweepScene(double k, double speed, double dt, double duration, double tol) {
-  sim::SceneSpec spec = PressedCloth(kN, 0.004, dt, tol);
-  spec.material = StabilityMaterial(k, 1.5e-5, 0.2);
-  spec.solver.max_iterations = 100;
-  sim::FingerSpec& f = spec.fingers[0];
-  f.friction_static = f.friction_kinetic = 0.5;
-  const double z = 0.008 - 0.005, x0 = 0.06, x1 = 0.14, y = kVertex77.y();
-  f.path = {{0.0, Eigen::Vector3d(x0, y, 0.009)}, {0.02, Eigen::Vector3d(x0, y, z)}};
-  double t = 0.02;
-  bool right = true;
-  while (t < duration && speed > 0) {
-    t += (x1 - x0) / speed;
-    f.path.push_back({t, Eigen::Vector3d(right ? x1 : x0, y, z)});
-    right = !right;
-  }
-  return spec;
-}
-
-// all four edges pinned, vertex (7, 7) pinched between index (above) and thumb (below) with
-// `grip` N, friction 0.5, the pinch then pulled 3 cm along x at `speed`
-sim::SceneSpec PinchScene(double grip, double speed, double dt, double tol) {
-  sim::SceneSpec spec = PressedCloth(kN, 0.0, dt, tol);
-  spec.material = StabilityMaterial(500, 1.5e-5, 0.2);
-  spec.solver.max_iterations = 100;
-  const double r = 0.008, overlap = 0.0005, pull = 0.03;
-  sim::FingerSpec index = spec.fingers[0], thumb = spec.fingers[0];
-  index.name = "index";
-  thumb.name = "thumb";
-  for (sim::FingerSpec* f : {&index, &thumb}) {
-    const double sign = f == &index ? 1.0 : -1.0;
-    f->friction_static = f->friction_kinetic = 0.5;
-    f->grip = grip;
-    const Eigen::Vector3d at = kVertex77 + Eigen::Vector3d(0, 0, sign * (r - overlap / 2));
-    f->path = {{0.0, at}, {0.05, at}};
-    if (speed > 0) f->path.push_back({0.05 + pull / speed, at + Eigen::Vector3d(pull, 0, 0)});
-  }
-  spec.fingers = {index, thumb};
-  return spec;
-}
-
-// a 16² grid whose column 7 is moved to `gap` m from column 8 (slivers of width `gap`), and
-// with `row_too` row 7 as well (near-zero-area, well-shaped cells where they cross), written as
-// OBJ text and read back with sim::ParseObj, as a mesh file from a designer would be
-sim::SceneSpec BadMesh(double gap, bool row_too, double tol, int max_iterations) {
-  sim::SceneSpec spec = BaseScene(500, 1.5e-5, 0.2, 1e-3, tol);
-  spec.solver.max_iterations = max_iterations;
-  const int c = 7;
-  std::vector<Eigen::Vector3d> p = spec.mesh.positions;
-  for (int j = 0; j < kN; ++j) {
-    for (int i = 0; i < kN; ++i) {
-      if (i == c) p[i + kN * j].x() = spec.mesh.positions[c + 1 + kN * j].x() - gap;
-      if (row_too && j == c) p[i + kN * j].y() = spec.mesh.positions[i + kN * (c + 1)].y() - gap;
-    }
-  }
-  std::string obj = "# fabric-bench bad mesh\n";
-  char line[128];
-  for (const Eigen::Vector3d& v : p) {
-    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
-    obj += line;
-  }
-  for (const auto& t : spec.mesh.triangles) {
-    std::snprintf(line, sizeof line, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
-    obj += line;
-  }
-  auto mesh = sim::ParseObj(obj, spec.mesh.warp);
-  if (mesh) spec.mesh = std::move(mesh.value());  // same vertex order: the pins still apply
-  return spec;
-}
-
 std::vector<Cell> Matrix(bool quick, double tol, long steps) {
   std::vector<Cell> cells;
   auto add = [&](Cell c) { cells.push_back(std::move(c)); };
@@ -142,35 +43,35 @@ std::vector<Cell> Matrix(bool quick, double tol, long steps) {
                                         : std::vector<double>{0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3};
   const std::vector<double> dts3 = quick ? std::vector<double>{1e-3} : std::vector<double>{0.25e-3, 1e-3, 5e-3};
   for (double dt : dts) {
-    for (double k : ks) add({"stiffness x dt", "", k, 1.5e-5, 0.2, dt, 0, 0, "grid", BaseScene(k, 1.5e-5, 0.2, dt, tol)});
+    for (double k : ks) add({"stiffness x dt", "", k, 1.5e-5, 0.2, dt, 0, 0, "grid", BaseCell(k, 1.5e-5, 0.2, dt, tol)});
   }
   const std::vector<double> bs = quick ? std::vector<double>{1e-8, 1e-3} : std::vector<double>{1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
   for (double dt : dts3) {
-    for (double b : bs) add({"bending x dt", "", 500, b, 0.2, dt, 0, 0, "grid", BaseScene(500, b, 0.2, dt, tol)});
+    for (double b : bs) add({"bending x dt", "", 500, b, 0.2, dt, 0, 0, "grid", BaseCell(500, b, 0.2, dt, tol)});
   }
   const std::vector<double> rhos = quick ? std::vector<double>{0.05, 0.5} : std::vector<double>{0.05, 0.1, 0.2, 0.5};
   for (double dt : dts3) {
-    for (double rho : rhos) add({"density x dt", "", 500, 1.5e-5, rho, dt, 0, 0, "grid", BaseScene(500, 1.5e-5, rho, dt, tol)});
+    for (double rho : rhos) add({"density x dt", "", 500, 1.5e-5, rho, dt, 0, 0, "grid", BaseCell(500, 1.5e-5, rho, dt, tol)});
   }
   // extreme corners: stiffest, lightest, most rigid and the softest, heaviest, most flexible
   for (double dt : {0.25e-3, 5e-3}) {
-    Cell hard{"corners", "", 1e6, 1e-3, 0.05, dt, 0, 0, "grid", BaseScene(1e6, 1e-3, 0.05, dt, tol)};
-    Cell soft{"corners", "", 10, 1e-8, 0.5, dt, 0, 0, "grid", BaseScene(10, 1e-8, 0.5, dt, tol)};
-    Cell stiff_light{"corners", "", 1e6, 1e-8, 0.05, dt, 0, 0, "grid", BaseScene(1e6, 1e-8, 0.05, dt, tol)};
+    Cell hard{"corners", "", 1e6, 1e-3, 0.05, dt, 0, 0, "grid", BaseCell(1e6, 1e-3, 0.05, dt, tol)};
+    Cell soft{"corners", "", 10, 1e-8, 0.5, dt, 0, 0, "grid", BaseCell(10, 1e-8, 0.5, dt, tol)};
+    Cell stiff_light{"corners", "", 1e6, 1e-8, 0.05, dt, 0, 0, "grid", BaseCell(1e6, 1e-8, 0.05, dt, tol)};
     add(hard), add(soft), add(stiff_light);
     if (quick) break;
   }
   const std::vector<double> speeds = quick ? std::vector<double>{2.0} : std::vector<double>{0.1, 0.5, 1.0, 2.0};
   for (double dt : quick ? std::vector<double>{1e-3} : std::vector<double>{1e-3, 5e-3}) {
     for (double v : speeds) {
-      add({"finger speed", "", 500, 1.5e-5, 0.2, dt, v, 0, "grid", SweepScene(500, v, dt, steps * dt, tol)});
+      add({"finger speed", "", 500, 1.5e-5, 0.2, dt, v, 0, "grid", SweepCell(500, v, dt, steps * dt, tol)});
     }
   }
-  if (!quick) add({"finger speed", "stiff", 1e5, 1.5e-5, 0.2, 1e-3, 2.0, 0, "grid", SweepScene(1e5, 2.0, 1e-3, steps * 1e-3, tol)});
+  if (!quick) add({"finger speed", "stiff", 1e5, 1.5e-5, 0.2, 1e-3, 2.0, 0, "grid", SweepCell(1e5, 2.0, 1e-3, steps * 1e-3, tol)});
   for (double v : quick ? std::vector<double>{0.5} : std::vector<double>{0.0, 0.5, 2.0}) {
-    add({"pinch 10 N", "", 500, 1.5e-5, 0.2, 1e-3, v, 10, "grid", PinchScene(10, v, 1e-3, tol)});
+    add({"pinch 10 N", "", 500, 1.5e-5, 0.2, 1e-3, v, 10, "grid", PinchCell(10, v, 1e-3, tol)});
   }
-  if (!quick) add({"pinch 10 N", "dt 5 ms", 500, 1.5e-5, 0.2, 5e-3, 0.5, 10, "grid", PinchScene(10, 0.5, 5e-3, tol)});
+  if (!quick) add({"pinch 10 N", "dt 5 ms", 500, 1.5e-5, 0.2, 5e-3, 0.5, 10, "grid", PinchCell(10, 0.5, 5e-3, tol)});
   struct MeshCase {
     const char* name;
     double gap;
@@ -187,14 +88,14 @@ std::vector<Cell> Matrix(bool quick, double tol, long steps) {
                              {"sliver column, gap 1e-9 m", 1e-9, false},
                              {"collapsed column (gap 0)", 0.0, false}};
   for (const MeshCase& m : meshes) {
-    add({"bad mesh", "", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMesh(m.gap, m.row, tol, 100)});
+    add({"bad mesh", "", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMeshCell(m.gap, m.row, tol, 100)});
     if (quick && m.gap < 1e-6) break;
   }
   // the same accepted meshes with the PCG converged (2000 iterations): is it the mesh or the cap?
   if (!quick) {
     for (const MeshCase& m : meshes) {
       if (m.gap < 1e-6) continue;
-      add({"bad mesh", "PCG cap 2000", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMesh(m.gap, m.row, tol, 2000)});
+      add({"bad mesh", "PCG cap 2000", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMeshCell(m.gap, m.row, tol, 2000)});
     }
   }
   return cells;
