@@ -33,21 +33,12 @@ bool OutputFinite(const sim::State& s) {
   return true;
 }
 
-double EnergyScale(const sim::Model& m) {
-  Eigen::Vector3d lo = m.rest_positions.front(), hi = lo;
-  for (const Eigen::Vector3d& p : m.rest_positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const double g = std::max(m.gravity.norm(), 1.0);  // a weightless scene still gets a scale
-  return std::max(m.total_mass() * g * (hi - lo).norm(), 1e-12);
-}
-
 }  // namespace
 
 CellResult RunCell(const sim::Model& model, sim::State& state, long steps, const CellLimits& limits,
                    const Injector& inject) {
   CellResult r;
-  const double scale = EnergyScale(model);
-  const double e0 = sim::ComputeEnergies(model, state).total();
-  double work_in = 0.0;  // work done on the cloth by the fingers, J
+  EnergyGrowth energy(model, state);
   bool nonfinite_seen = false, escaped = false, beyond = false;
   std::vector<double> iterations;
   iterations.reserve(static_cast<size_t>(steps));
@@ -73,15 +64,13 @@ CellResult RunCell(const sim::Model& model, sim::State& state, long steps, const
       if (!rejected) escaped = true;
       continue;
     }
-    // the force the cloth exerts on a finger is f; the finger does -f·v dt on the cloth
     bool touching = false;
     for (const sim::FingerState& f : state.fingers) {
       touching = touching || !f.contacts.empty();
-      if (!rejected) work_in -= f.force.dot(f.velocity) * model.dt;
       r.max_finger_force = std::max(r.max_finger_force, f.force.norm());
     }
     if (touching) ++r.contact_steps;
-    const double growth = (sim::ComputeEnergies(model, state).total() - e0 - work_in) / scale;
+    const double growth = energy.AfterStep(state, rejected);
     r.max_energy_growth = std::max(r.max_energy_growth, growth);
     r.max_speed = std::max(r.max_speed, sim::MaxSpeed(state));
     if (!std::isfinite(growth) || growth > limits.energy_growth || r.max_speed > limits.max_speed) beyond = true;

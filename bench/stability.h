@@ -8,16 +8,11 @@
 #include <functional>
 #include <string>
 
+#include "energy_growth.h"  // CellLimits
 #include "fabric/sim/model.h"
 #include "fabric/sim/state.h"
 
 namespace fabric::bench {
-
-struct CellLimits {
-  // stable only while E(t) - E(0) - W_fingers(t) <= energy_growth * m |g| L (L: rest diagonal)
-  double energy_growth = 0.02;
-  double max_speed = 50.0;  // m/s: faster than this is a blow-up, whatever the energy says
-};
 
 enum class Verdict {
   kStable,             // finite, bounded energy and speed, no rejected or corrected step
