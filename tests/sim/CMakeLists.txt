@@ -4,6 +4,10 @@ foreach(name mesh membrane bending forces step energy energy_guard statics alloc
   fabric_add_test(sim_${name}_test SOURCES ${name}_test.cc LIBS ${sim_test_libs})
   target_include_directories(sim_${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+# the energy guard and allocation tests run fabric-bench's stability cells (bench/cells)
+foreach(name energy_guard allocation)
+  target_link_libraries(sim_${name}_test PRIVATE fabric_stability_cells)
+endforeach()
 target_sources(sim_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cc)
 target_include_directories(sim_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # the closed-form checks share their reference solutions with fabric-bench

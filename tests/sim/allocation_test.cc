@@ -45,9 +45,10 @@ TEST(Allocation, TheEnergyGuardAndTheContactBoundsAllocateNothing) {
     SceneSpec spec;
     long steps;
   };
-  const Case cases[] = {{testing::SliverCell(1e-5, false, 40), 120},
-                        {testing::BaseCell(1e6, 1e-8, 0.05, 5e-3), 30},
-                        {testing::SweepCell(1e5, 2.0, 1e-3), 60}};
+  constexpr double tol = 1e-4;  // fabric-bench's PCG tolerance
+  const Case cases[] = {{bench::BadMeshCell(1e-5, false, tol, 40), 120},
+                        {bench::BaseCell(1e6, 1e-8, 0.05, 5e-3, tol), 30},
+                        {bench::SweepCell(1e5, 2.0, 1e-3, 60 * 1e-3, tol), 60}};
   EnergyGuardStats total;
   long ahead = 0;
   for (const Case& c : cases) {

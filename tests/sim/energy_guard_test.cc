@@ -1,25 +1,49 @@
-// The step's energy guard (kEnergyGrowth) and the contact bounds, on small reproductions of the
-// fabric-bench stability cells that were unstable and not flagged, and on ordinary scenes where
-// neither may change anything.
+// The step's energy guard (kEnergyGrowth) and the contact bounds, on the fabric-bench stability
+// cells that were unstable and not flagged (bench/cells), and on ordinary scenes where neither
+// may change anything.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "energy_growth.h"
 #include "energy_guard.h"
 #include "fabric/sim/contact.h"
 #include "stability_cells.h"
+#include "test_scenes.h"
 
 namespace fabric::sim {
 namespace {
 
-using testing::CellRun;
-using testing::RunCellSteps;
+// fabric-bench stability: energy growth beyond this (2 % m g L) is unstable
+constexpr double kBenchLimit = bench::CellLimits{}.energy_growth;
+constexpr double kTolerance = 1e-4;  // fabric-bench's PCG tolerance
 
-constexpr double kBenchLimit = 0.02;  // fabric-bench stability: energy growth beyond 2 % m g L is unstable
+struct CellRun {
+  double max_growth = 0.0;  // max over steps of (E - E0 - W_fingers) / (m |g| L)
+  double max_finger_force = 0.0;  // N
+  std::array<long, 6> statuses{};  // by StepStatus
+  bool finite = true;
+};
 
+// Steps a cell as the stability harness does (fingers from their paths, the energy growth by the
+// harness's measure).
 CellRun RunSpec(SceneSpec spec, long steps, bool guard, State* out = nullptr) {
   spec.solver.energy_guard = guard;
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);
-  const CellRun r = RunCellSteps(m, s, steps);
+  bench::EnergyGrowth energy(m, s);
+  CellRun r;
+  for (long k = 0; k < steps; ++k) {
+    SetFingersFromPaths(m, s);
+    const StepStatus status = Step(m, s);
+    ++r.statuses[static_cast<size_t>(status)];
+    for (const FingerState& f : s.fingers) r.max_finger_force = std::max(r.max_finger_force, f.force.norm());
+    r.finite = r.finite && s.x.allFinite() && s.v.allFinite();
+    const double growth = energy.AfterStep(s, Rejected(status));
+    r.max_growth = std::max(r.max_growth, std::isfinite(growth) ? growth : 1e300);
+  }
   if (out) *out = s;
   return r;
 }
@@ -33,11 +57,19 @@ SceneSpec PressAndStroke() {
   testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
   spec.material.damping = {0.002, 0.002};
   spec.solver.tolerance = 1e-4;
-  FingerSpec f = testing::CellFinger(0.4, 0.3);
+  FingerSpec f;
+  f.name = "index";
+  f.radius = 0.008;
+  f.friction_static = 0.4;
+  f.friction_kinetic = 0.3;
   f.path = {{0.0, {0.06, 0.06, 0.02}}, {0.5, {0.06, 0.06, -0.01}}, {1.5, {0.14, 0.06, -0.01}}, {2.0, {0.14, 0.06, 0.02}}};
   spec.fingers = {f};
   return spec;
 }
+
+// cell (c): fabric-bench's stiff sweep (k 1e5 N/m, 2 m/s), back and forth for the 120 steps
+// run here
+SceneSpec StiffSweep() { return bench::SweepCell(1e5, 2.0, 1e-3, 120 * 1e-3, kTolerance); }
 
 TEST(EnergyGuard, StatusIsTakenNotRejected) {
   EXPECT_STREQ(ToString(StepStatus::kEnergyGrowth), "energy_growth");
@@ -93,7 +125,7 @@ TEST(EnergyGuard, ItsEnergiesAreThoseOfComputeEnergies) {
 TEST(EnergyGuard, RescuesASliverMeshAtThePcgCap) {
   // cell (a): slivers 1e-5 m wide (the thinnest ValidateMesh accepts) at a 40-iteration cap:
   // the residual of each capped solve works on the cloth and the energy runs away
-  const SceneSpec spec = testing::SliverCell(1e-5, false, 40);
+  const SceneSpec spec = bench::BadMeshCell(1e-5, false, kTolerance, 40);
   const CellRun unguarded = RunSpec(spec, 150, false);
   EXPECT_GT(unguarded.max_growth, 1.0) << "the reproduction no longer blows up";
   State s;
@@ -108,7 +140,7 @@ TEST(EnergyGuard, RescuesASliverMeshAtThePcgCap) {
 TEST(EnergyGuard, DampsTheLinearisationOfAStiffLightCloth) {
   // cell (b): k = 1e6 N/m, 0.05 kg/m², B = 1e-8 N·m, dt = 5 ms: converged steps gain energy
   // (the linearised step moves the falling cloth along straight lines: stretch)
-  const SceneSpec spec = testing::BaseCell(1e6, 1e-8, 0.05, 5e-3);
+  const SceneSpec spec = bench::BaseCell(1e6, 1e-8, 0.05, 5e-3, kTolerance);
   const CellRun unguarded = RunSpec(spec, 60, false);
   EXPECT_GT(unguarded.max_growth, 0.1) << "the reproduction no longer gains energy";
   State s;
@@ -124,7 +156,7 @@ TEST(EnergyGuard, BoundsTheStiffSweepEvenWhenContactsMayDrag) {
   // cell (c) as it was: k = 1e5 N/m, the finger turns from pressing to a 2 m/s sweep and a
   // stuck vertex behind it is dragged along; with the contacts left to drag, the guard alone
   // keeps the energy within bounds
-  SceneSpec spec = testing::SweepCell(1e5, 2.0, 1e-3);
+  SceneSpec spec = StiffSweep();
   spec.solver.release_pulling_contacts = false;
   const CellRun unguarded = RunSpec(spec, 120, false);
   EXPECT_GT(unguarded.max_growth, 100.0) << "the reproduction no longer jumps";
@@ -139,7 +171,7 @@ TEST(ContactBound, AStuckVertexBehindASweepingFingerIsLetGoInsteadOfDragged) {
   // cell (c) with the contact bounds: the dragging contact is let go within the step, the
   // vertices ahead are caught as the finger reaches them; bounded force, no energy jump
   State s;
-  const CellRun r = RunSpec(testing::SweepCell(1e5, 2.0, 1e-3), 120, true, &s);
+  const CellRun r = RunSpec(StiffSweep(), 120, true, &s);
   EXPECT_GT(s.guard.released_contacts, 0);
   EXPECT_LT(r.max_finger_force, 10.0) << "was 357 N";
   EXPECT_LT(r.max_growth, kBenchLimit);
@@ -147,7 +179,7 @@ TEST(ContactBound, AStuckVertexBehindASweepingFingerIsLetGoInsteadOfDragged) {
 }
 
 TEST(ContactBound, AVertexAFastFingerReachesIsCaughtOnTheSphereItWillBeOn) {
-  const Model m = testing::CompileOrDie(testing::SweepCell(1e5, 2.0, 1e-3));
+  const Model m = testing::CompileOrDie(StiffSweep());
   State s = MakeState(m);
   int caught = 0;
   for (int k = 0; k < 120; ++k) {
