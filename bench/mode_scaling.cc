@@ -24,12 +24,8 @@ const char* const kScalingHelp =
 
 namespace {
 
-// the default preconditioner at this thread count
-std::string PreconditionerName(int threads) {
-  sim::SolverOptions solver;
-  solver.threads = threads;
-  return sim::ToString(solver.preconditioner);
-}
+// the default preconditioner (one and two threads alike)
+std::string PreconditionerName() { return sim::ToString(sim::SolverOptions{}.preconditioner); }
 
 }  // namespace
 
@@ -147,7 +143,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               "2 ms/2 ms), edges x- and y- pinned, an 8 mm fingertip pressing 1 cm below the plane and stroking "
               "along the warp; steps timed from t = " + Fixed(warmup * 1e-3, 1) + " s (in contact), dt 1 ms, "
               "PCG tolerance " + CsvNumber(options.tolerance) + ", at most 100 iterations, warm start. Threads: " + std::to_string(options.threads) +
-              " (preconditioner: " + PreconditionerName(options.threads) + ")." +
+              " (preconditioner: " + PreconditionerName() + ")." +
               " Each step is timed alone (steady_clock); the split comes from a second pass that times "
               "ComputeForces and a replay of the step's PCG solve on copies of the state. Heap per vertex: the "
               "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "
