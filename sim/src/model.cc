@@ -133,6 +133,14 @@ ThreadSplit MakeThreadSplit(const Model& m, bool two_threads) {
   if (8 * (b - a) <= nv && b < nv) {
     split.part0_end = a;
     split.part1_begin = b;
+    for (int i = a; i < b; ++i) {
+      auto first_far = [b](const std::vector<int>& col, int begin, int end) {
+        return static_cast<int>(std::lower_bound(col.begin() + begin, col.begin() + end, b) - col.begin());
+      };
+      split.separator_membrane_far.push_back(first_far(m.pattern.col, m.pattern.row_start[i], m.pattern.row_start[i + 1]));
+      split.separator_bending_far.push_back(
+          m.bending.row_start.empty() ? 0 : first_far(m.bending.col, m.bending.row_start[i], m.bending.row_start[i + 1]));
+    }
   }
 
   split.vertex_half = nv / 2;

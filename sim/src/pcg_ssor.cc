@@ -23,41 +23,47 @@
 namespace fabric::sim::internal {
 namespace {
 
+// c_m Σ K_ij x_j + c_b Σ K_b,ij x_j over the membrane slots [mb, me) and the bending slots
+// [bb, be) of a row, all left of its diagonal (kLower) or all right of it
+template <bool kLower>
+inline Eigen::Vector3d OffDiagonalSlots(const Model& model, const State& state, const Eigen::VectorXd& x, int mb,
+                                        int me, int bb, int be) noexcept {
+  Eigen::Vector3d sum = state.membrane_coeff * MembraneSlots<kLower>(model, state, x, mb, me);
+  if (model.components.bending) sum += state.bending_coeff * BendingTerms(model.bending, x, bb, be);
+  return sum;
+}
+
 // Σ_{j<i} A_ij x_j (lower) or Σ_{j>i} A_ij x_j (upper), without the mass (diagonal only)
 template <bool kLower>
 inline Eigen::Vector3d OffDiagonalRow(const Model& model, const State& state, const Eigen::VectorXd& x,
                                       int i) noexcept {
-  Eigen::Vector3d sum =
-      state.membrane_coeff * (kLower ? MembraneLower(model, state, x, i) : MembraneUpper(model, state, x, i));
-  if (model.components.bending) {
-    const ScalarCsr& kb = model.bending;
-    const int b = kLower ? kb.row_start[i] : kb.upper_begin[i];
-    const int e = kLower ? kb.lower_end[i] : kb.row_start[i + 1];
-    sum += state.bending_coeff * BendingTerms(kb, x, b, e);
+  const BlockPattern& p = model.pattern;
+  const ScalarCsr& kb = model.bending;
+  if constexpr (kLower) {
+    return OffDiagonalSlots<true>(model, state, x, p.row_start[i], p.diag[i], model.components.bending ? kb.row_start[i] : 0,
+                                  model.components.bending ? kb.lower_end[i] : 0);
+  } else {
+    return OffDiagonalSlots<false>(model, state, x, p.diag[i] + 1, p.row_start[i + 1],
+                                   model.components.bending ? kb.upper_begin[i] : 0,
+                                   model.components.bending ? kb.row_start[i + 1] : 0);
   }
-  return sum;
 }
 
-// Σ A_ij x_j over the columns lo <= j < hi, j != i (a separator row's terms split at any column)
-Eigen::Vector3d OffDiagonalInColumns(const Model& model, const State& state, const Eigen::VectorXd& x, int i,
-                                     int lo, int hi) noexcept {
-  const BlockPattern& p = model.pattern;
-  Eigen::Vector3d membrane = Eigen::Vector3d::Zero();
-  for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
-    const int j = p.col[k];
-    if (j == i || j < lo || j >= hi) continue;
-    const Eigen::Matrix3d& stored = state.stiffness_blocks[p.block[k]];
-    membrane += j < i ? Eigen::Vector3d(stored.transpose() * x.segment<3>(3 * j))
-                      : Eigen::Vector3d(stored * x.segment<3>(3 * j));
-  }
-  Eigen::Vector3d sum = state.membrane_coeff * membrane;
-  if (!model.components.bending) return sum;
-  const ScalarCsr& kb = model.bending;
-  for (int k = kb.row_start[i]; k < kb.row_start[i + 1]; ++k) {
-    const int j = kb.col[k];
-    if (j != i && j >= lo && j < hi) sum += (state.bending_coeff * kb.value[k]) * x.segment<3>(3 * j);
-  }
-  return sum;
+// A separator row's upper part splits at part 1's first column: the slots before it (the
+// separator rows above, visited later) and from it on (part 1, visited earlier)
+inline Eigen::Vector3d SeparatorUpperNear(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  const ThreadSplit& s = model.split;
+  const int r = i - s.part0_end;
+  return OffDiagonalSlots<false>(model, state, x, model.pattern.diag[i] + 1, s.separator_membrane_far[r],
+                                 model.components.bending ? model.bending.upper_begin[i] : 0,
+                                 model.components.bending ? s.separator_bending_far[r] : 0);
+}
+inline Eigen::Vector3d SeparatorUpperFar(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  const ThreadSplit& s = model.split;
+  const int r = i - s.part0_end;
+  return OffDiagonalSlots<false>(model, state, x, s.separator_membrane_far[r], model.pattern.row_start[i + 1],
+                                 model.components.bending ? s.separator_bending_far[r] : 0,
+                                 model.components.bending ? model.bending.row_start[i + 1] : 0);
 }
 
 // The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
@@ -97,12 +103,10 @@ double ForwardPart(const Model& model, const State& state, int part, const Eigen
 double ForwardSeparator(const Model& model, const State& state, const Eigen::VectorXd& src,
                         const Eigen::VectorXd* t, Eigen::VectorXd& u, const Eigen::VectorXd* y) noexcept {
   const ThreadSplit& s = model.split;
-  const int nv = model.num_vertices;
   double dot = 0.0;
   for (int i = s.part0_end; i < s.part1_begin; ++i) {
     ForwardRow(state, src, t, u, i, [&](int r) {
-      return Eigen::Vector3d(OffDiagonalInColumns(model, state, u, r, 0, r) +
-                             OffDiagonalInColumns(model, state, u, r, s.part1_begin, nv));
+      return Eigen::Vector3d(OffDiagonalRow<true>(model, state, u, r) + SeparatorUpperFar(model, state, u, r));
     });
     if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
   }
@@ -124,8 +128,7 @@ double BackwardSeparator(const Model& model, const State& state, Eigen::VectorXd
   const ThreadSplit& s = model.split;
   double dot = 0.0;
   for (int i = s.part1_begin - 1; i >= s.part0_end; --i) {
-    dot += BackwardRow(state, p, z, beta, t, i,
-                       [&](int r) { return OffDiagonalInColumns(model, state, t, r, r + 1, s.part1_begin); });
+    dot += BackwardRow(state, p, z, beta, t, i, [&](int r) { return SeparatorUpperNear(model, state, t, r); });
   }
   return dot;
 }

@@ -58,19 +58,29 @@ inline Eigen::Vector3d SumOfTerms(int begin, int end, Term&& term) noexcept {
   return even + odd;
 }
 
+// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row, all left of its diagonal
+// (kLeft: their blocks are stored transposed) or all right of it
+template <bool kLeft>
+inline Eigen::Vector3d MembraneSlots(const Model& model, const State& state, const Eigen::VectorXd& x, int begin,
+                                     int end) noexcept {
+  const BlockPattern& p = model.pattern;
+  return SumOfTerms(begin, end, [&](int k) -> Eigen::Vector3d {
+    const Eigen::Matrix3d& stored = state.stiffness_blocks[p.block[k]];
+    if constexpr (kLeft) {
+      return stored.transpose() * x.segment<3>(3 * p.col[k]);
+    } else {
+      return stored * x.segment<3>(3 * p.col[k]);
+    }
+  });
+}
+
 // Row i of the membrane stiffness: its strictly lower part (stored transposed), its diagonal
 // block, its strictly upper part, and all of it, applied to x
 inline Eigen::Vector3d MembraneLower(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  const BlockPattern& p = model.pattern;
-  return SumOfTerms(p.row_start[i], p.diag[i], [&](int k) -> Eigen::Vector3d {
-    return state.stiffness_blocks[p.block[k]].transpose() * x.segment<3>(3 * p.col[k]);
-  });
+  return MembraneSlots<true>(model, state, x, model.pattern.row_start[i], model.pattern.diag[i]);
 }
 inline Eigen::Vector3d MembraneUpper(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  const BlockPattern& p = model.pattern;
-  return SumOfTerms(p.diag[i] + 1, p.row_start[i + 1], [&](int k) -> Eigen::Vector3d {
-    return state.stiffness_blocks[p.block[k]] * x.segment<3>(3 * p.col[k]);
-  });
+  return MembraneSlots<false>(model, state, x, model.pattern.diag[i] + 1, model.pattern.row_start[i + 1]);
 }
 // Σ_k K_b(i, k) x_k over the slots [begin, end) of the bending matrix's row
 inline Eigen::Vector3d BendingTerms(const ScalarCsr& kb, const Eigen::VectorXd& x, int begin, int end) noexcept {

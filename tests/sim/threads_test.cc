@@ -85,8 +85,11 @@ TEST(Threads, SplitPartsShareNoBlockAndTheSeparatorIsNarrow) {
     const auto& tri = m.triangles[s.triangles[k]];
     ++seen[s.triangles[k]];
     for (int v : tri) {
-      if (k < s.triangles_part0_end) EXPECT_LT(v, s.vertex_half);
-      if (k >= s.triangles_part0_end && k < s.triangles_part1_end) EXPECT_GE(v, s.vertex_half);
+      if (k < s.triangles_part0_end) {
+        EXPECT_LT(v, s.vertex_half);
+      } else if (k < s.triangles_part1_end) {
+        EXPECT_GE(v, s.vertex_half);
+      }
     }
   }
   for (int t = 0; t < m.num_triangles; ++t) EXPECT_EQ(seen[t], 1) << t;

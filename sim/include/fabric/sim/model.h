@@ -60,6 +60,8 @@ struct ThreadSplit {
   // separator (a few grid rows) on one thread.
   int part0_end = 0;
   int part1_begin = 0;
+  // per separator row: its first membrane slot and bending slot with a column in part 1
+  std::vector<int> separator_membrane_far, separator_bending_far;
   // The force loop: the triangles with every vertex below vertex_half (part 0), those with
   // every vertex at or above it (part 1), then those that straddle it (after both, on one
   // thread). Part 0 and part 1 write disjoint force rows and stiffness blocks.
