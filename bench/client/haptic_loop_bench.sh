@@ -2,16 +2,18 @@
 # Benchmark (not a test) of the 1 kHz haptic loop on the paper's figure-8 scene: fabric-client
 # against fabric-device-emulator over UDP on 127.0.0.1 for DURATION seconds (default 60),
 # the emulator playing SCRIPT (default circle, the paper's psychometric exploration), the solver
-# capped at ITERATIONS PCG iterations per step (default 20; 0 keeps the scene's 100).
+# capped at ITERATIONS PCG iterations per step (default 20; 0 keeps the scene's 100), the step
+# on THREADS solver threads (default 1; 2 sweeps the two halves of the cloth at once).
 # Prints the achieved rate, step-time percentiles, deadline misses, period jitter and the
 # device-to-force latency, and the machine they were measured on.
 #
-#   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS]   (after building into build/)
+#   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS] [THREADS]   (after building into build/)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 duration=${1:-60}
 script=${2:-circle}
 iterations=${3:-20}
+threads=${4:-1}
 bin=build/bin
 out=$(mktemp -d)
 port=$((20000 + RANDOM % 20000))
@@ -21,10 +23,11 @@ port=$((20000 + RANDOM % 20000))
 emulator=$!
 sleep 0.3
 "$bin/fabric-client" haptic --scene examples/figure8-press.json --device "udp://127.0.0.1:$port" \
-  --duration "$duration" --record "$out/session.json" --record-every 100 --max-iterations "$iterations" --quiet
+  --duration "$duration" --record "$out/session.json" --record-every 100 --max-iterations "$iterations" \
+  --solver-threads "$threads" --quiet
 wait "$emulator"
 
-python3 - "$out/session.json" "$out/device.json" <<'PY'
+python3 - "$out/session.json" "$out/device.json" "$threads" <<'PY'
 import json, os, platform, subprocess, sys
 s = json.load(open(sys.argv[1]))
 d = json.load(open(sys.argv[2]))
@@ -39,7 +42,7 @@ try:
 except OSError:
     pass
 print(f"machine: {platform.node()} {platform.system()} {platform.release()}, {os.cpu_count()} cores ({cpu})")
-print(f"scene: {s['scene']} ({s['vertices']} vertices), {s['duration_s']} s, script {d['script']}")
+print(f"scene: {s['scene']} ({s['vertices']} vertices), {s['duration_s']} s, script {d['script']}, solver threads {sys.argv[3]}")
 print(f"achieved rate: {m['achieved_rate_hz']:.1f} Hz ({m['ticks']} periods in {m['wall_s']:.2f} s)")
 print(f"deadline misses: {m['deadline_misses']} ({100.0 * m['deadline_misses'] / max(m['ticks'], 1):.1f} % of periods), "
       f"skipped periods: {m['skipped_periods']}")

@@ -40,6 +40,10 @@ bool HapticOptions::IsValid(std::string* error) const {
     if (error) *error = "max solver iterations must be 0 (the scene's) or positive";
     return false;
   }
+  if (solver_threads < 0 || solver_threads > 2) {
+    if (error) *error = "solver threads must be 0 (the scene's), 1 or 2";
+    return false;
+  }
   if (max_datagrams_per_tick < 1) {
     if (error) *error = "max datagrams per tick must be at least 1";
     return false;
@@ -78,6 +82,7 @@ Result<std::unique_ptr<HapticLoop>> HapticLoop::Create(sim::SceneSpec spec, Hapt
     spec.solver.rescue_iterations =
         std::min(spec.solver.rescue_iterations, options.max_solver_iterations);
   }
+  if (options.solver_threads > 0) spec.solver.threads = options.solver_threads;
   // a finger the scene lacks takes the other finger's contact properties (one hand, one skin)
   const sim::FingerSpec* scene_finger = spec.fingers.empty() ? nullptr : &spec.fingers.front();
   const sim::FingerSpec skin = scene_finger ? *scene_finger : sim::FingerSpec{};

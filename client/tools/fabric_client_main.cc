@@ -39,6 +39,7 @@ const std::vector<OptionSpec> kHapticOptions = {
      "added to device positions to get scene positions, m (default 0,0,0)"},
     {"max-iterations", "N",
      "real-time budget: cap on the scene's PCG iterations per step (default: the scene's)"},
+    {"solver-threads", "N", "threads of the solver's step, 1 or 2 (default: the scene's)"},
     {"quiet", "", "print nothing but errors"},
     {"help", "", "show this help"},
 };
@@ -110,6 +111,9 @@ int Haptic(int argc, char** argv) {
     return Fail("--max-iterations must be an integer in 1..100000", 2);
   }
   o.max_solver_iterations = static_cast<int>(*iterations);
+  auto threads = args.Integer("solver-threads", 0);
+  if (!threads || *threads < 0 || *threads > 2) return Fail("--solver-threads must be 1 or 2", 2);
+  o.solver_threads = static_cast<int>(*threads);
 
   const std::string scene_path = args.String("scene", "");
   auto scene = fabric::scene::LoadScene(scene_path);

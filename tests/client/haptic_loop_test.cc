@@ -337,6 +337,22 @@ TEST(HapticLoop, CreateChecksPassivityAndTheTimeStep) {
   EXPECT_NE(slow.error().find("dt"), std::string::npos) << slow.error();
 }
 
+TEST(HapticLoop, SolverThreadsOverrideTheScenesOnlyWhenGiven) {
+  FakeLink link;
+  HapticOptions o;
+  auto scene_s = HapticLoop::Create(testing::SmallScene(), o, &link, nullptr);
+  ASSERT_TRUE(scene_s.ok()) << scene_s.error();
+  EXPECT_EQ((*scene_s)->model().solver.threads, 1);
+  o.solver_threads = 2;
+  auto two = HapticLoop::Create(testing::SmallScene(), o, &link, nullptr);
+  ASSERT_TRUE(two.ok()) << two.error();
+  EXPECT_EQ((*two)->model().solver.threads, 2);
+  o.solver_threads = 3;
+  auto bad = HapticLoop::Create(testing::SmallScene(), o, &link, nullptr);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("solver threads"), std::string::npos) << bad.error();
+}
+
 TEST(HapticLoop, EveryForceSentIsFiniteAndWithinTheClamp) {
   HapticOptions o;
   o.guard.max_force = 0.05;  // low, so the wiggle hits it

@@ -12,8 +12,9 @@
 namespace fabric::sim {
 namespace {
 
-TEST(Allocation, StepAllocatesNothingOverAThousandSteps) {
+void ExpectNoAllocationOverAThousandSteps(int threads) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
+  spec.solver.threads = threads;
   testing::PinEdges(spec, {GridEdge::kYPlus, GridEdge::kXMinus});
   spec.material.damping = {0.001, 0.001};
   // a fingertip pressing in and stroking, so the contact code runs too
@@ -36,6 +37,11 @@ TEST(Allocation, StepAllocatesNothingOverAThousandSteps) {
   EXPECT_GT(contact_steps, 100);
   EXPECT_TRUE(s.x.allFinite());
 }
+
+TEST(Allocation, StepAllocatesNothingOverAThousandSteps) { ExpectNoAllocationOverAThousandSteps(1); }
+
+// the second thread's work (the counter sees every thread's allocations) and its hand-offs
+TEST(Allocation, TwoThreadStepAllocatesNothingOverAThousandSteps) { ExpectNoAllocationOverAThousandSteps(2); }
 
 TEST(Allocation, TheEnergyGuardAndTheContactBoundsAllocateNothing) {
   // each of their paths: the rescue (slivers at a low PCG cap), the damping (a stiff, light

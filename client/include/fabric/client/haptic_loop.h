@@ -46,6 +46,9 @@ struct HapticOptions {
   // A capped step that has not converged is still taken (kNotConverged, counted); the energy
   // guard's rescue of such a step is capped alike (solver.rescue_iterations).
   int max_solver_iterations = 0;
+  // Threads of the solver's step, 1 or 2 (0 keeps the scene's). Two sweep the two halves of
+  // the cloth at once; the loop's own thread is one of them.
+  int solver_threads = 0;
 
   bool IsValid(std::string* error) const;
 };
