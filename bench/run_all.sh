@@ -58,8 +58,8 @@ run_mode() {
   fi
 }
 run_mode scaling
-# the two-thread solve at 64² (the issue's both-cores target), in its own folder
-$bin scaling $quick --threads 2 --size 64 --out "$out/threads2" || echo "run_all: two-thread scaling failed"
+# the two-thread step at every size (the issue's both-cores target is 64²), in its own folder
+$bin scaling $quick --threads 2 --out "$out/threads2" || echo "run_all: two-thread scaling failed"
 run_mode trimming
 run_mode peers --peers-src "$peers_src"
 run_mode accuracy
@@ -124,7 +124,9 @@ targets() {
   local t2=$out/threads2/scaling.csv
   if [ -f "$t2" ]; then
     awk -F, 'NR > 1 && $1 == 64 {
-      printf "| 64² at 1 kHz on both cores (p99.9 < 1 ms) | two threads: median %.2f ms, p99.9 %.2f ms a step ([threads2/](perf/threads2/)); the 60 s haptic loop (bench/client/haptic_loop_bench.sh) is not run when a step alone misses 1 ms | %s |\n", $6 / 1000, $8 / 1000, ($8 < 1000 ? "step fits" : "no") }' "$t2"
+      printf "| 64² at 1 kHz on both cores (p99.9 < 1 ms) | two threads: median %.2f ms, p99.9 %.2f ms a step ([threads2/](perf/threads2/)); the 60 s haptic loop (bench/client/haptic_loop_bench.sh) is not run when a step alone misses 1 ms | %s |\n", $6 / 1000, $8 / 1000, ($8 < 1000 ? "step fits" : "no") }
+      NR > 1 && $1 == 128 {
+      printf "| 128² at 250 Hz or better, two threads | %.2f ms (%.0f Hz) | %s |\n", $6 / 1000, 1e6 / $6, ($6 <= 4000 ? "yes" : "no") }' "$t2"
   fi
   echo "| memory per vertex and flops per step against the paper's model, with instruction counts | see the last section | reported |"
 }
@@ -159,6 +161,12 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
     echo
     if [ -f "$out/$mode.md" ]; then cat "$out/$mode.md"; else echo "(no results: the mode failed in this run)"; fi
     echo
+    if [ "$mode" = scaling ] && [ -f "$out/threads2/scaling.md" ]; then
+      echo "### Two threads"
+      echo
+      sed 's|(perf/|(perf/threads2/|g' "$out/threads2/scaling.md"
+      echo
+    fi
   done
 } > "$doc"
 echo "run_all: wrote $doc"
