@@ -14,14 +14,6 @@ sim::SceneSpec Grid(double sx, double sy, int nx, int ny, const sim::Material& m
   return spec;
 }
 
-void Pin(sim::SceneSpec& spec, std::initializer_list<sim::GridEdge> edges) {
-  for (sim::GridEdge e : edges) {
-    for (int v : sim::GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
-  }
-  std::sort(spec.pinned.begin(), spec.pinned.end());
-  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
-}
-
 void Solver(sim::SceneSpec& spec, double tolerance, int max_iterations) {
   spec.solver.tolerance = tolerance;
   spec.solver.max_iterations = max_iterations;
@@ -40,7 +32,7 @@ sim::Material PaperMaterial(bool bending, bool damping) {
 
 sim::SceneSpec PaperCloth(const ClothOptions& o) {
   sim::SceneSpec spec = Grid(0.2, 0.2, o.n, o.n, PaperMaterial(o.bending, o.damping));
-  Pin(spec, {sim::GridEdge::kXMinus, sim::GridEdge::kYMinus});
+  sim::PinGridEdges(spec, {sim::GridEdge::kXMinus, sim::GridEdge::kYMinus});
   spec.dt = o.dt;
   Solver(spec, o.tolerance, o.max_iterations);
   if (o.finger) {
@@ -60,7 +52,7 @@ sim::SceneSpec PaperCloth(const ClothOptions& o) {
 
 sim::SceneSpec HangScene(int n, double tolerance) {
   sim::SceneSpec spec = Grid(0.2, 0.2, n, n, PaperMaterial(true, false));
-  Pin(spec, {sim::GridEdge::kYPlus});
+  sim::PinGridEdges(spec, {sim::GridEdge::kYPlus});
   spec.gravity = Eigen::Vector3d(0.0, -9.81, 0.0);
   spec.dt = 1e-3;
   Solver(spec, tolerance, 100);
@@ -73,7 +65,7 @@ sim::SceneSpec CatenaryStrip(int nx, int ny, double dt, double tolerance) {
   m.stretch = {500.0, 400.0, 40.0, 0.0};
   m.damping.stretch = 0.01;
   sim::SceneSpec spec = Grid(0.20, 0.05, nx, ny, m);
-  Pin(spec, {sim::GridEdge::kXMinus, sim::GridEdge::kXPlus});
+  sim::PinGridEdges(spec, {sim::GridEdge::kXMinus, sim::GridEdge::kXPlus});
   spec.dt = dt;
   Solver(spec, tolerance, 2000);
   return spec;
@@ -99,7 +91,7 @@ sim::SceneSpec Cantilever(int nx, double rigidity, double dt, double tolerance) 
 sim::SceneSpec PressedCloth(int n, double depth, double dt, double tolerance) {
   sim::SceneSpec spec = Grid(0.2, 0.2, n, n, PaperMaterial(true, false));
   spec.material.damping.stretch = 0.01;
-  Pin(spec, {sim::GridEdge::kXMinus, sim::GridEdge::kXPlus, sim::GridEdge::kYMinus, sim::GridEdge::kYPlus});
+  sim::PinGridEdges(spec, {sim::GridEdge::kXMinus, sim::GridEdge::kXPlus, sim::GridEdge::kYMinus, sim::GridEdge::kYPlus});
   spec.dt = dt;
   Solver(spec, tolerance, 3000);
   sim::FingerSpec f;

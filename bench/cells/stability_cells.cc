@@ -1,6 +1,5 @@
 #include "stability_cells.h"
 
-#include <algorithm>
 #include <cstdio>
 #include <initializer_list>
 #include <string>
@@ -24,11 +23,7 @@ sim::SceneSpec Cloth(const sim::Material& material, std::initializer_list<GridEd
   auto grid = sim::MakeGrid(0.2, 0.2, kCellN, kCellN);
   if (grid) spec.mesh = std::move(grid.value());  // a bad size shows up when the scene is built
   spec.material = material;
-  for (GridEdge e : edges) {
-    for (int v : sim::GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
-  }
-  std::sort(spec.pinned.begin(), spec.pinned.end());
-  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
+  sim::PinGridEdges(spec, edges);
   spec.dt = dt;
   spec.solver.tolerance = tol;
   spec.solver.max_iterations = 100;

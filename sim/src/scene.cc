@@ -91,4 +91,12 @@ bool SceneSpec::IsValid(std::string* error) const {
   return true;
 }
 
+void PinGridEdges(SceneSpec& spec, std::initializer_list<GridEdge> edges) {
+  for (GridEdge e : edges) {
+    for (int v : GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
+  }
+  std::sort(spec.pinned.begin(), spec.pinned.end());
+  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
+}
+
 }  // namespace fabric::sim

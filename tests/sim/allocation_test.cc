@@ -15,7 +15,7 @@ namespace {
 void ExpectNoAllocationOverAThousandSteps(int threads) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
   spec.solver.threads = threads;
-  testing::PinEdges(spec, {GridEdge::kYPlus, GridEdge::kXMinus});
+  PinGridEdges(spec, {GridEdge::kYPlus, GridEdge::kXMinus});
   spec.material.damping = {0.001, 0.001};
   // a fingertip pressing in and stroking, so the contact code runs too
   FingerSpec finger;

@@ -26,7 +26,7 @@ StripResult SagStrip(int nx, int ny) {
   mat.density = 0.2;
   mat.stretch = {500.0, 400.0, 40.0, 0.0};  // Poisson 0: a 1-D cable across the width
   auto spec = testing::GridScene(length, width, nx, ny, mat);
-  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus});
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus});
   spec.dt = 0.01;
   spec.solver.tolerance = 1e-10;
   spec.solver.velocity_tolerance = 0.0;

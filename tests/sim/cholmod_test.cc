@@ -9,7 +9,7 @@ namespace {
 TEST(Cholmod, AgreesWithATightPcgOnEveryStep) {
   auto make = [](LinearSolverType type) {
     auto spec = testing::GridScene(0.1, 0.1, 10, 10, testing::ClothMaterial(true));
-    testing::PinEdges(spec, {GridEdge::kYPlus});
+    PinGridEdges(spec, {GridEdge::kYPlus});
     spec.material.damping = {0.002, 0.001};
     spec.solver.linear_solver = type;
     spec.solver.tolerance = 1e-12;
@@ -34,7 +34,7 @@ TEST(Cholmod, ReportsALooseTolerancesErrorAgainstTheReference) {
   int index = 0;
   for (double tol : {1e-2, 1e-6}) {
     auto spec = testing::GridScene(0.1, 0.1, 10, 10, testing::ClothMaterial(true));
-    testing::PinEdges(spec, {GridEdge::kYPlus});
+    PinGridEdges(spec, {GridEdge::kYPlus});
     spec.solver.tolerance = tol;
     const Model m = testing::CompileOrDie(spec);
     spec.solver.linear_solver = LinearSolverType::kCholmod;

@@ -30,7 +30,7 @@ struct PressResult {
 
 PressResult Press(double depth) {
   auto spec = testing::GridScene(0.2, 0.2, 41, 41, testing::ClothMaterial(true));
-  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus, GridEdge::kYMinus, GridEdge::kYPlus});
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus, GridEdge::kYMinus, GridEdge::kYPlus});
   spec.dt = 0.005;
   spec.material.damping.stretch = 0.01;
   spec.solver.tolerance = 1e-9;
@@ -192,7 +192,7 @@ struct Stroke {
 
 Stroke StrokeDrag(double mu) {
   auto spec = testing::GridScene(0.2, 0.2, 32, 32, testing::ClothMaterial(true));
-  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus, GridEdge::kYMinus, GridEdge::kYPlus});
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kXPlus, GridEdge::kYMinus, GridEdge::kYPlus});
   FingerSpec f = Finger("index", {0.05, 0.1, 0.012}, mu);
   f.path = {{0.0, {0.05, 0.1, 0.012}}, {0.2, {0.05, 0.1, -0.006}}, {0.6, {0.15, 0.1, -0.006}}};
   spec.fingers = {f};

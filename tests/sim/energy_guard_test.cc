@@ -54,7 +54,7 @@ long Corrected(const CellRun& r) { return r.statuses[static_cast<size_t>(StepSta
 // plane by 0.5 s, stroking along the warp to 1.5 s, lifting off by 2 s
 SceneSpec PressAndStroke() {
   SceneSpec spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
-  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
   spec.material.damping = {0.002, 0.002};
   spec.solver.tolerance = 1e-4;
   FingerSpec f;
@@ -86,7 +86,7 @@ TEST(EnergyGuard, NeverFiresOnAnOrdinaryPressAndStrokeOrAHangingCloth) {
   EXPECT_GT(press.max_finger_force, 0.01);
 
   SceneSpec hang = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
-  testing::PinEdges(hang, {GridEdge::kYPlus});
+  PinGridEdges(hang, {GridEdge::kYPlus});
   hang.gravity = Eigen::Vector3d(0.0, -9.81, 0.0);
   hang.solver.tolerance = 1e-4;
   const CellRun hanging = RunSpec(hang, 1000, true, &s);

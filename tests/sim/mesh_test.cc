@@ -1,4 +1,5 @@
 #include "fabric/sim/mesh.h"
+#include "fabric/sim/scene.h"
 
 #include <gtest/gtest.h>
 
@@ -47,6 +48,18 @@ TEST(GridEdges, NameTheFourSides) {
   EXPECT_EQ(GridEdgeVertices(*grid, GridEdge::kYPlus), (std::vector<int>{8, 9, 10, 11}));
   EXPECT_FALSE(GridEdgeFromString("z+").ok());
   EXPECT_EQ(*GridEdgeFromString("y-"), GridEdge::kYMinus);
+}
+
+TEST(GridEdges, PinningKeepsThePinsSortedAndPinsACornerOnce) {
+  SceneSpec spec;
+  spec.mesh = *MakeGrid(1.0, 1.0, 4, 3);
+  spec.pinned = {5};
+  PinGridEdges(spec, {GridEdge::kXPlus, GridEdge::kYMinus});
+  EXPECT_EQ(spec.pinned, (std::vector<int>{0, 1, 2, 3, 5, 7, 11}));
+  SceneSpec obj;  // not a grid: no edges, nothing pinned
+  obj.mesh = *ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", Eigen::Vector3d::UnitX());
+  PinGridEdges(obj, {GridEdge::kXMinus});
+  EXPECT_TRUE(obj.pinned.empty());
 }
 
 TEST(Obj, ParsesVerticesFacesPolygonsAndNegativeIndices) {

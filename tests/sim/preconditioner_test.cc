@@ -18,7 +18,7 @@ namespace {
 // that round-off can flip, after which two solvers follow different, equally valid paths.
 SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double omega) {
   auto spec = testing::GridScene(0.1, 0.1, 12, 12, testing::ClothMaterial(true));
-  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
   spec.material.damping = {0.002, 0.002};
   spec.solver.linear_solver = solver;
   spec.solver.preconditioner = pc;

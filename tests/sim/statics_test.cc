@@ -12,7 +12,7 @@ class PinBalance : public ::testing::TestWithParam<bool> {};
 
 TEST_P(PinBalance, ReactionsOfAHangingClothBalanceItsWeight) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
-  testing::PinEdges(spec, {GridEdge::kYPlus});
+  PinGridEdges(spec, {GridEdge::kYPlus});
   spec.dt = 0.01;
   spec.solver.tolerance = 1e-9;
   spec.solver.velocity_tolerance = 0.0;

@@ -12,7 +12,7 @@ namespace {
 
 TEST(Step, PinnedVerticesStayWhereTheyArePinned) {
   auto spec = testing::GridScene(0.1, 0.1, 8, 8, testing::ClothMaterial());
-  testing::PinEdges(spec, {GridEdge::kYPlus});
+  PinGridEdges(spec, {GridEdge::kYPlus});
   const Model m = testing::CompileOrDie(spec);
   State s = MakeState(m);
   for (int k = 0; k < 200; ++k) ASSERT_NE(Step(m, s), StepStatus::kNonFinite);
@@ -23,7 +23,7 @@ TEST(Step, PinnedVerticesStayWhereTheyArePinned) {
 
 TEST(Step, SameSceneTwiceGivesBitIdenticalResults) {
   auto spec = testing::GridScene(0.1, 0.1, 10, 10, testing::ClothMaterial());
-  testing::PinEdges(spec, {GridEdge::kXMinus});
+  PinGridEdges(spec, {GridEdge::kXMinus});
   spec.material.damping = {0.001, 0.001};
   const Model m = testing::CompileOrDie(spec);
   State a = MakeState(m), b = MakeState(m);
@@ -61,7 +61,7 @@ TEST(Step, RejectsADivergedSolveAndLeavesTheStateUnchanged) {
 
 TEST(Step, FlagsASolveThatHitsTheIterationCap) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial());
-  testing::PinEdges(spec, {GridEdge::kYPlus});
+  PinGridEdges(spec, {GridEdge::kYPlus});
   spec.solver.max_iterations = 2;
   spec.solver.tolerance = 1e-12;  // out of reach in two iterations, whatever the preconditioner
   spec.solver.velocity_tolerance = 0.0;
@@ -79,7 +79,7 @@ TEST(Step, WarmStartNeedsFewerIterationsThanAColdStart) {
   long iterations[2] = {0, 0};
   for (bool warm : {false, true}) {
     auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial());
-    testing::PinEdges(spec, {GridEdge::kYPlus});
+    PinGridEdges(spec, {GridEdge::kYPlus});
     spec.solver.warm_start = warm;
     const Model m = testing::CompileOrDie(spec);
     State s = MakeState(m);

@@ -27,13 +27,6 @@ inline SceneSpec GridScene(double sx, double sy, int nx, int ny, const Material&
   return spec;
 }
 
-inline void PinEdges(SceneSpec& spec, std::initializer_list<GridEdge> edges) {
-  for (GridEdge e : edges) {
-    for (int v : GridEdgeVertices(spec.mesh, e)) spec.pinned.push_back(v);
-  }
-  std::sort(spec.pinned.begin(), spec.pinned.end());
-  spec.pinned.erase(std::unique(spec.pinned.begin(), spec.pinned.end()), spec.pinned.end());
-}
 
 inline Model CompileOrDie(const SceneSpec& spec) {
   auto model = Compile(spec);

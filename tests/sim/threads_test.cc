@@ -14,7 +14,7 @@ namespace {
 
 State PressAndRun(int threads, int steps, PreconditionerType preconditioner) {
   auto spec = testing::GridScene(0.2, 0.2, 24, 24, testing::ClothMaterial(true));
-  testing::PinEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
   spec.material.damping = {0.002, 0.002};
   spec.solver.threads = threads;
   spec.solver.preconditioner = preconditioner;

@@ -2,6 +2,7 @@
 // It holds plain values only; parsing JSON scene files is the job of fabric::scene.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -72,5 +73,9 @@ struct SceneSpec {
 
   bool IsValid(std::string* error) const;  // checks everything but the mesh (ValidateMesh)
 };
+
+// Adds the vertices along the given edges of the spec's grid mesh to spec.pinned, which stays
+// sorted and free of repeats (corners belong to two edges). A non-grid mesh has no edges.
+void PinGridEdges(SceneSpec& spec, std::initializer_list<GridEdge> edges);
 
 }  // namespace fabric::sim
