@@ -105,11 +105,12 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   return out;
 }
 
-// The two-thread split of the vertices and triangles. The separator is the narrowest index band
-// [a, b) such that nothing below a couples to anything from b on, balanced so that part 0 and
-// part 1 hold about as many vertices; for a grid numbered row by row it is the two or three rows
-// the bending stencil reaches. A mesh numbered so that no narrow band exists (a separator over
-// an eighth of the vertices) keeps everything in part 0: correct, one thread's speed.
+// The two-thread split of the vertices and triangles. The separator is the index band [a, b)
+// that leaves part 0 = [0, a) and part 1 = [b, nv) about as many vertices, with nothing below a
+// coupled to anything from b on; for a grid numbered row by row it is the two or three rows the
+// bending stencil reaches. A mesh numbered so that no narrow band exists (a separator over an
+// eighth of the vertices), or a tiny one, keeps everything in part 0: correct, one thread's
+// speed in the sweeps.
 ThreadSplit MakeThreadSplit(const Model& m, bool two_threads) {
   const int nv = m.num_vertices;
   ThreadSplit split;

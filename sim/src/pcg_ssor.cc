@@ -14,6 +14,11 @@
 // variables grows by α t each iteration, so ỹ is never formed. r̃ = E⁻¹ r, and r̃' G r̃ =
 // r' M⁻¹ r: the stopping test is on the preconditioned residual norm, as in the block-Jacobi
 // PCG with its own M (so one tolerance means a somewhat different error under each).
+//
+// "Lower" is in the order the sweeps visit the vertices (Model::split, below): with one thread
+// the index order; with two, the cloth's two halves at once and the rows between them last.
+// Any order gives a valid SSOR (another M), so the two-thread solve agrees with the one-thread
+// one to the tolerance, not bit for bit.
 
 #include <cmath>
 
@@ -148,15 +153,18 @@ double BackwardPart(const Model& model, const State& state, int part, Eigen::Vec
   return dot;
 }
 
-// u = E⁻¹ src over the whole cloth; returns u' G u
-double ForwardSweep(const Model& model, const State& state, const Eigen::VectorXd& src, Eigen::VectorXd& u) noexcept {
-  double part[2];
-  RunParts(state, [&](int k) { part[k] = ForwardPart(model, state, k, src, nullptr, u, nullptr); });
+// u = E⁻¹ src over the whole cloth
+void ForwardSweep(const Model& model, const State& state, const Eigen::VectorXd& src, Eigen::VectorXd& u) noexcept {
+  RunParts(state, [&](int k) { ForwardPart(model, state, k, src, nullptr, u, nullptr); });
   ForwardSeparator(model, state, src, nullptr, u, nullptr);
+}
+
+// x' G x
+double GNorm2(const Model& model, const State& state, const Eigen::VectorXd& x) noexcept {
   double d[2];
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int k) {
     double sum = 0.0;
-    for (int i = begin; i < end; ++i) sum += u.segment<3>(3 * i).dot(state.diag_block[i] * u.segment<3>(3 * i));
+    for (int i = begin; i < end; ++i) sum += x.segment<3>(3 * i).dot(state.diag_block[i] * x.segment<3>(3 * i));
     d[k] = sum;
   });
   return state.workers ? d[0] + d[1] : d[0];
@@ -221,7 +229,8 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   ApplyFilter(state, dv);
   dv += u;
   // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
-  const double delta0 = ForwardSweep(model, state, t, r);
+  ForwardSweep(model, state, t, r);
+  const double delta0 = GNorm2(model, state, r);
   // r = S (b - A dv), r̃ = E⁻¹ r
   ParallelFor(state, nv, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
