@@ -1,6 +1,7 @@
 // stability: stiff and extreme cases on a small grid, each run for a bounded number of steps
 // through the stability harness (stability.h).
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "fabric/sim/state.h"
@@ -14,7 +15,7 @@
 namespace fabric::bench {
 
 const char* const kStabilityHelp =
-    "fabric-bench stability [--quick] [--steps N] [--tolerance T] [--out DIR]\n"
+    "fabric-bench stability [--quick] [--steps N] [--threads 1|2] [--tolerance T] [--out DIR]\n"
     "  A 16² cloth (20 x 20 cm) swept over membrane stiffness 10..1e6 N/m, bending rigidity\n"
     "  1e-8..1e-3 N·m, density 0.05..0.5 kg/m², dt 0.25..5 ms, fingertip speeds up to 2 m/s, a\n"
     "  10 N pinch, and badly shaped meshes (sliver columns, near-zero areas, written as OBJ text,\n"
@@ -24,7 +25,8 @@ const char* const kStabilityHelp =
     "  non-finite numbers in positions, velocities and finger forces, and whether the solver\n"
     "  flagged them (rejected steps, or steps its energy guard corrected: kEnergyGrowth).\n"
     "  Writes stability.csv, stability_k_dt.svg, stability_b_dt.svg, stability_iterations.svg,\n"
-    "  stability.md. Exit code 3 when a non-finite number escaped an accepted step.\n";
+    "  stability.md. Exit code 3 when a non-finite number escaped an accepted step. --threads 2\n"
+    "  runs every cell on the two-thread step.\n";
 
 namespace {
 
@@ -128,6 +130,10 @@ int RunStability(const BenchOptions& options, const std::string& command) {
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     Cell& c = cells[i];
+    if (Status s = ApplyThreads(c.spec.solver, options.threads); !s) {
+      std::fprintf(stderr, "error: %s\n", s.error().c_str());
+      return 2;
+    }
     bar.SetLabel(c.group + " " + c.mesh);
     bar.Update(static_cast<long>(i));
     const Status valid = sim::ValidateMesh(c.spec.mesh);
@@ -228,7 +234,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   }
   std::string summary;
   for (const auto& [name, n] : counts) summary += "- " + name + ": " + std::to_string(n) + " cells\n";
-  report.Text("16² cloth, 20 x 20 cm, " + std::to_string(steps) + " steps per cell, PCG tolerance " +
+  report.Text("16² cloth, 20 x 20 cm, " + std::to_string(steps) + " steps per cell, solver threads " +
+              std::to_string(options.threads) + ", PCG tolerance " +
               Sci(options.tolerance) + ", at most 100 iterations (2000 for none). Membrane: warp k, weft 0.8 k, "
               "shear 0.08 k, Poisson 0.3; bending B, weft 0.8 B; viscosity 2 ms / 10 ms. Base cells: edges x-, y- "
               "pinned, a fingertip rising from below into vertex (7, 7) until its top is 5 mm above the plane "

@@ -64,6 +64,8 @@ run_mode trimming
 run_mode peers --peers-src "$peers_src"
 run_mode accuracy
 run_mode stability
+# every stability cell again on the two-thread step
+$bin stability $quick --threads 2 --out "$out/threads2" || echo "run_all: two-thread stability failed"
 run_mode work
 
 # instructions per step inside sim::Step, counted by callgrind (this VM has no hardware counters)
@@ -161,6 +163,16 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
     echo
     if [ -f "$out/$mode.md" ]; then cat "$out/$mode.md"; else echo "(no results: the mode failed in this run)"; fi
     echo
+    if [ "$mode" = stability ] && [ -f "$out/threads2/stability.md" ]; then
+      echo "### Two threads"
+      echo
+      echo "The same cells on the two-thread step (\`fabric-bench stability --threads 2\`, [threads2/stability.md](perf/threads2/stability.md)):"
+      echo
+      grep -E '^- [a-z ]+: [0-9]+ cells$' "$out/threads2/stability.md"
+      echo
+      grep -E 'non-finite number' "$out/threads2/stability.md" | head -1
+      echo
+    fi
     if [ "$mode" = scaling ] && [ -f "$out/threads2/scaling.md" ]; then
       echo "### Two threads"
       echo

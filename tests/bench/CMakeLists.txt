@@ -3,7 +3,8 @@ foreach(name csv options svg_plot stability)
   fabric_add_test(bench_${name}_test SOURCES ${name}_test.cc LIBS fabric_bench_lib)
   target_include_directories(bench_${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
-# the program: help for every mode, and the quick stability matrix runs and exits 0
+# the program: help for every mode, and the quick stability matrix runs and exits 0 (not 3:
+# no non-finite number escaped)
 add_test(NAME bench_cli_help COMMAND fabric-bench --help)
 foreach(mode scaling peers accuracy stability trimming work)
   add_test(NAME bench_cli_help_${mode} COMMAND fabric-bench ${mode} --help)
@@ -13,3 +14,8 @@ set_tests_properties(bench_cli_unknown_mode PROPERTIES WILL_FAIL TRUE)
 add_test(NAME bench_cli_stability_quick
          COMMAND fabric-bench stability --quick --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/stability-quick)
 set_tests_properties(bench_cli_stability_quick PROPERTIES TIMEOUT 120)
+# the same on the two-thread step: no non-finite number escapes there either (exit code 3)
+add_test(NAME bench_cli_stability_quick_two_threads
+         COMMAND fabric-bench stability --quick --threads 2 --no-progress
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/stability-quick-threads2)
+set_tests_properties(bench_cli_stability_quick_two_threads PROPERTIES TIMEOUT 120)
