@@ -1,15 +1,33 @@
 #include "worker_pair.h"
 
+#include <chrono>
+
 namespace fabric::sim::internal {
 namespace {
 
-// about 20 µs of polling before the helper sleeps, and before the caller yields
-constexpr int kSpins = 200000;
+// How long the helper polls for work before it sleeps, and the caller for the helper before it
+// yields: one period of the 1 kHz haptic loop, so that a stepping session keeps its helper
+// awake from one step to the next (a sleeping helper costs a wake-up at the step's first
+// hand-off), while an idle one sleeps within a millisecond. A time, not a count of pause
+// instructions, whose length differs between processors (about 19 ns on this AMD EPYC VM).
+constexpr std::chrono::microseconds kPollTime{1000};
 
 inline void Relax() noexcept {
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_ia32_pause();
 #endif
+}
+
+// Polls done() for up to kPollTime; true when it became true
+template <typename Done>
+bool Poll(Done&& done) noexcept {
+  const auto until = std::chrono::steady_clock::now() + kPollTime;
+  for (int spin = 0; !done(); ++spin) {
+    // the clock every 64 pauses: about a microsecond here, and a cheap read next to it
+    if ((spin & 63) == 63 && std::chrono::steady_clock::now() > until) return false;
+    Relax();
+  }
+  return true;
 }
 
 }  // namespace
@@ -27,25 +45,17 @@ void WorkerPair::Dispatch() noexcept {
   const std::uint64_t ticket = posted_.fetch_add(1, std::memory_order_acq_rel) + 1;
   posted_.notify_one();
   call_(arg_, 0);
-  for (int spin = 0; done_.load(std::memory_order_acquire) != ticket; ++spin) {
-    if (spin < kSpins) {
-      Relax();
-    } else {
-      std::this_thread::yield();
-    }
-  }
+  auto finished = [&] { return done_.load(std::memory_order_acquire) == ticket; };
+  if (Poll(finished)) return;
+  while (!finished()) std::this_thread::yield();
 }
 
 void WorkerPair::Loop() noexcept {
   std::uint64_t seen = 0;
   for (;;) {
-    int spin = 0;
-    while (posted_.load(std::memory_order_acquire) == seen) {
-      if (spin++ < kSpins) {
-        Relax();
-      } else {
-        posted_.wait(seen, std::memory_order_acquire);
-      }
+    auto posted = [&] { return posted_.load(std::memory_order_acquire) != seen; };
+    if (!Poll(posted)) {
+      while (!posted()) posted_.wait(seen, std::memory_order_acquire);
     }
     seen = posted_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_acquire)) return;
