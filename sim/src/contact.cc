@@ -67,6 +67,15 @@ constexpr double kStickSpeed = 1e-4;   // m/s: a slide slower than this after th
 constexpr double kDragFactor = 2.0;    // a contact pulling more than twice its bound drags (below)
 constexpr double kAheadSpacing = 0.5;  // a finger's reach within a step caught ahead, of the mesh spacing
 
+// The coefficients (α0, α1) of f's part in the plane of two unit normals, α0 n0 + α1 n1 (half
+// of each projection when the normals are nearly parallel)
+Eigen::Vector2d WedgeSplit(const Eigen::Vector3d& n0, const Eigen::Vector3d& n1, const Eigen::Vector3d& f) {
+  const double c = n0.dot(n1), f0 = n0.dot(f), f1 = n1.dot(f);
+  const double det = 1.0 - c * c;
+  if (!(det > 1e-12)) return Eigen::Vector2d(0.5 * f0, 0.5 * f1);
+  return Eigen::Vector2d((f0 - c * f1) / det, (f1 - c * f0) / det);
+}
+
 Eigen::Vector3d OutwardNormal(const Eigen::Vector3d& d) {
   const double len = d.norm();
   return len > 1e-300 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::UnitZ();
@@ -347,13 +356,8 @@ int ReleasePullingContacts(const Model& model, State& state) noexcept {
     if (vc.kind == ContactKind::kSingle) {
       pull = -vc.normal[vc.mask == 1 ? 0 : 1].dot(f);
     } else {  // wedge: the normal reaction split onto the two normals, as FinishContacts does
-      const Eigen::Vector3d& n0 = vc.normal[0];
-      const Eigen::Vector3d& n1 = vc.normal[1];
-      const double c = n0.dot(n1), f0 = n0.dot(f), f1 = n1.dot(f);
-      const double det = 1.0 - c * c;
-      const double a0 = det > 1e-12 ? (f0 - c * f1) / det : 0.5 * f0;
-      const double a1 = det > 1e-12 ? (f1 - c * f0) / det : 0.5 * f1;
-      pull = -std::min(a0, a1);
+      const Eigen::Vector2d a = WedgeSplit(vc.normal[0], vc.normal[1], f);
+      pull = -a.minCoeff();
     }
     if (pull - bound > worst_excess) {
       worst = i;
@@ -414,10 +418,8 @@ void FinishContacts(const Model& model, State& state) noexcept {
         // split the normal reaction onto the two normals: f_n = α0 n0 + α1 n1
         const Eigen::Vector3d& n0 = vc.normal[0];
         const Eigen::Vector3d& n1 = vc.normal[1];
-        const double c = n0.dot(n1), f0 = n0.dot(f), f1 = n1.dot(f);
-        const double det = 1.0 - c * c;
-        const double a0 = det > 1e-12 ? (f0 - c * f1) / det : 0.5 * f0;
-        const double a1 = det > 1e-12 ? (f1 - c * f0) / det : 0.5 * f1;
+        const Eigen::Vector2d a = WedgeSplit(n0, n1, f);
+        const double a0 = a[0], a1 = a[1];
         const Eigen::Vector3d normal_part = a0 * n0 + a1 * n1;
         const Eigen::Vector3d rest = total - normal_part;
         state.fingers[0].force -= a0 * n0 + 0.5 * rest;

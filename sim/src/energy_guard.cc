@@ -93,12 +93,6 @@ double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<do
 
 double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
-                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept {
-  return MembraneEnergyPolar(model, x, fallback, rotation, 0, model.num_triangles);
-}
-
-double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
-                           const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept {
   double e = 0.0;
   for (int t = begin; t < end; ++t) {

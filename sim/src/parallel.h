@@ -29,4 +29,13 @@ void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
   state.workers->Run(half);
 }
 
+// Σ of fn(begin, end) over the halves of [0, n) that ParallelFor runs (a dot product's partial
+// sums, added in a fixed order)
+template <typename Fn>
+double ParallelSum(const State& state, int n, Fn&& fn) noexcept {
+  double part[2] = {0.0, 0.0};
+  ParallelFor(state, n, [&](int begin, int end, int k) { part[k] = fn(begin, end); });
+  return part[0] + part[1];
+}
+
 }  // namespace fabric::sim::internal

@@ -161,13 +161,11 @@ void ForwardSweep(const Model& model, const State& state, const Eigen::VectorXd&
 
 // x' G x
 double GNorm2(const Model& model, const State& state, const Eigen::VectorXd& x) noexcept {
-  double d[2];
-  ParallelFor(state, model.num_vertices, [&](int begin, int end, int k) {
+  return ParallelSum(state, model.num_vertices, [&](int begin, int end) {
     double sum = 0.0;
     for (int i = begin; i < end; ++i) sum += x.segment<3>(3 * i).dot(state.diag_block[i] * x.segment<3>(3 * i));
-    d[k] = sum;
+    return sum;
   });
-  return state.workers ? d[0] + d[1] : d[0];
 }
 
 // The inverse of a symmetric 3x3 matrix by cofactors, false unless it is positive definite
@@ -242,25 +240,20 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
   // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
-  double partial[2];
-  auto sum = [&] { return state.workers ? partial[0] + partial[1] : partial[0]; };
-  ParallelFor(state, nv, [&](int begin, int end, int k) {
+  double delta = ParallelSum(state, nv, [&](int begin, int end) {
     double d = 0.0;
     for (int i = begin; i < end; ++i) {
       const Eigen::Vector3d zi = state.diag_block[i] * r.segment<3>(3 * i);
       p.segment<3>(3 * i) = zi;
       d += r.segment<3>(3 * i).dot(zi);
     }
-    partial[k] = d;
+    return d;
   });
-  double delta = sum();
   if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
     stats.indefinite = true;
     return stats;
   }
-  const double tol2 = model.solver.tolerance * model.solver.tolerance;
-  const double v_floor = std::max(model.solver.velocity_tolerance, 1e-12);
-  const double stop = std::max(tol2 * delta0, model.total_mass() * v_floor * v_floor);
+  const double stop = StopThreshold(model, delta0);
   int k = 0;
   double beta = 0.0;
   while (delta > stop && k < max_iterations) {
@@ -274,15 +267,10 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
       part[m] += ForwardPart(model, state, m, p, &t, u, &p);
     });
     pq += part[0] + part[1] + ForwardSeparator(model, state, p, &t, u, &p);
-    if (!(pq > 0.0)) {  // loss of positive definiteness (or NaN)
-      stats.iterations = k;
-      stats.final_residual = std::sqrt(std::max(delta, 0.0));
-      stats.indefinite = true;
-      return stats;
-    }
+    if (!(pq > 0.0)) return EndedAt(stats, k, delta, stop, true);  // loss of positive definiteness (or NaN)
     const double alpha = delta / pq;
     // dv += α t;  r̃ -= α q̃;  z̃ = G r̃ (into u, read row by row first);  δ = r̃' z̃
-    ParallelFor(state, nv, [&](int begin, int end, int m) {
+    const double delta_new = ParallelSum(state, nv, [&](int begin, int end) {
       double d = 0.0;
       for (int i = begin; i < end; ++i) {
         dv.segment<3>(3 * i) += alpha * t.segment<3>(3 * i);
@@ -291,17 +279,13 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
         u.segment<3>(3 * i) = state.diag_block[i] * ri;
         d += ri.dot(u.segment<3>(3 * i));
       }
-      partial[m] = d;
+      return d;
     });
-    const double delta_new = sum();
     beta = delta_new / delta;
     delta = delta_new;
     ++k;
   }
-  stats.iterations = k;
-  stats.final_residual = std::sqrt(std::max(delta, 0.0));
-  stats.converged = delta <= stop;
-  return stats;
+  return EndedAt(stats, k, delta, stop, false);
 }
 
 bool BuildPreconditioner(const Model& model, State& state) noexcept {

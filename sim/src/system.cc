@@ -129,25 +129,20 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
   Eigen::VectorXd& c = state.pcg_c;
   Eigen::VectorXd& q = state.pcg_q;
   Eigen::VectorXd& s = state.pcg_s;
-  double partial[2];
-  auto sum = [&] { return state.workers ? partial[0] + partial[1] : partial[0]; };
 
-  // the tolerance is relative to the residual of a zero guess, S (b - A (I - S) z), as in
-  // Baraff & Witkin: a good warm start then needs few iterations instead of having to shrink
-  // its own small residual by the same factor
+  // the residual of a zero guess, S (b - A (I - S) z), the reference of the tolerance (StopThreshold)
   ZeroGuessResidual(model, state, q, s);
   // δ0 = b'' P b';  dv = S y0 + (I - S) z
-  ParallelFor(state, nv, [&](int begin, int end, int part) {
+  const double delta0 = ParallelSum(state, nv, [&](int begin, int end) {
     double d = 0.0;
     for (int i = begin; i < end; ++i) d += s.segment<3>(3 * i).dot(state.precond[i] * s.segment<3>(3 * i));
-    partial[part] = d;
+    return d;
   });
-  const double delta0 = sum();
   ApplyFilter(state, dv);
   dv += q;
 
   // r = S (b - A dv);  c = S P r;  δ = r'c
-  ParallelFor(state, nv, [&](int begin, int end, int part) {
+  double delta = ParallelSum(state, nv, [&](int begin, int end) {
     double d = 0.0;
     for (int i = begin; i < end; ++i) {
       const Eigen::Vector3d ri = Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i));
@@ -156,9 +151,8 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
       c.segment<3>(3 * i) = ci;
       d += ri.dot(ci);
     }
-    partial[part] = d;
+    return d;
   });
-  double delta = sum();
 
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
@@ -166,34 +160,23 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
     stats.indefinite = true;
     return stats;
   }
-  const double tol2 = model.solver.tolerance * model.solver.tolerance;
-  // the floor never goes below round-off: 1e-12 m/s over the cloth (with none, a state at
-  // rest, whose b is round-off itself, made the PCG chase noise for thousands of iterations)
-  const double v_floor = std::max(model.solver.velocity_tolerance, 1e-12);
-  const double floor = model.total_mass() * v_floor * v_floor;
-  const double stop = std::max(tol2 * delta0, floor);
+  const double stop = StopThreshold(model, delta0);
   int k = 0;
   while (delta > stop && k < max_iterations) {
     // q = S A c;  c'q
-    ParallelFor(state, nv, [&](int begin, int end, int part) {
+    const double cq = ParallelSum(state, nv, [&](int begin, int end) {
       double d = 0.0;
       for (int i = begin; i < end; ++i) {
         const Eigen::Vector3d qi = Filtered(state, i, SystemRow(model, state, c, i));
         q.segment<3>(3 * i) = qi;
         d += c.segment<3>(3 * i).dot(qi);
       }
-      partial[part] = d;
+      return d;
     });
-    const double cq = sum();
-    if (!(cq > 0.0)) {  // loss of positive definiteness (or NaN)
-      stats.iterations = k;
-      stats.final_residual = std::sqrt(std::max(delta, 0.0));
-      stats.indefinite = true;
-      return stats;
-    }
+    if (!(cq > 0.0)) return EndedAt(stats, k, delta, stop, true);  // loss of positive definiteness (or NaN)
     const double alpha = delta / cq;
     // dv += α c;  r -= α q;  s = P r;  δ = r's
-    ParallelFor(state, nv, [&](int begin, int end, int part) {
+    const double delta_new = ParallelSum(state, nv, [&](int begin, int end) {
       double d = 0.0;
       for (int i = begin; i < end; ++i) {
         dv.segment<3>(3 * i) += alpha * c.segment<3>(3 * i);
@@ -203,11 +186,10 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
         s.segment<3>(3 * i) = si;
         d += ri.dot(si);
       }
-      partial[part] = d;
+      return d;
     });
-    const double delta_old = delta;
-    delta = sum();
-    const double beta = delta / delta_old;
+    const double beta = delta_new / delta;
+    delta = delta_new;
     // c = S (s + β c)
     ParallelFor(state, nv, [&](int begin, int end, int) {
       for (int i = begin; i < end; ++i) {
@@ -216,10 +198,7 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
     });
     ++k;
   }
-  stats.iterations = k;
-  stats.final_residual = std::sqrt(std::max(delta, 0.0));
-  stats.converged = delta <= stop;
-  return stats;
+  return EndedAt(stats, k, delta, stop, false);
 }
 
 }  // namespace fabric::sim::internal

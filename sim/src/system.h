@@ -2,6 +2,9 @@
 // (private to sim). A = M + c_m K_m + c_b (K_b ⊗ I3), with K_m the assembled membrane blocks.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "fabric/sim/model.h"
@@ -127,6 +130,27 @@ void ZeroGuessResidual(const Model& model, const State& state, Eigen::VectorXd& 
 void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept;
 // x <- (I - S) x, per vertex
 void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept;
+
+// The PCG's stopping threshold on δ = r' M⁻¹ r: the tolerance relative to δ0, the zero guess's
+// (as in Baraff & Witkin: a good warm start then needs few iterations instead of having to
+// shrink its own small residual by the same factor), and a floor given as a velocity over the
+// cloth that never goes below round-off, 1e-12 m/s (with none, a state at rest, whose b is
+// round-off itself, made the PCG chase noise for thousands of iterations).
+inline double StopThreshold(const Model& model, double delta0) noexcept {
+  const double tol2 = model.solver.tolerance * model.solver.tolerance;
+  const double v_floor = std::max(model.solver.velocity_tolerance, 1e-12);
+  return std::max(tol2 * delta0, model.total_mass() * v_floor * v_floor);
+}
+
+// `stats` completed for a PCG that ended after k iterations with δ: indefinite (it met a
+// negative or NaN curvature), or converged when δ <= stop
+inline SolveStats EndedAt(SolveStats stats, int k, double delta, double stop, bool indefinite) noexcept {
+  stats.iterations = k;
+  stats.final_residual = std::sqrt(std::max(delta, 0.0));
+  stats.indefinite = indefinite;
+  stats.converged = !indefinite && delta <= stop;
+  return stats;
+}
 
 // Builds the preconditioner the solver options ask for (after the filter is set). Returns false
 // when a diagonal block of A is not positive definite.

@@ -53,9 +53,7 @@ long Corrected(const CellRun& r) { return r.statuses[static_cast<size_t>(StepSta
 // the figure-8 layout on 16²: pinned x- and y-, gravity, a fingertip pressing 1 cm below the
 // plane by 0.5 s, stroking along the warp to 1.5 s, lifting off by 2 s
 SceneSpec PressAndStroke() {
-  SceneSpec spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
-  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
-  spec.material.damping = {0.002, 0.002};
+  SceneSpec spec = testing::PinnedDampedCloth(0.2, 16);
   spec.solver.tolerance = 1e-4;
   FingerSpec f;
   f.name = "index";

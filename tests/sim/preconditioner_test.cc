@@ -17,9 +17,7 @@ namespace {
 // m/s): a fast one is caught ahead of the cloth (contact.cc), a yes/no decision on a threshold
 // that round-off can flip, after which two solvers follow different, equally valid paths.
 SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double omega) {
-  auto spec = testing::GridScene(0.1, 0.1, 12, 12, testing::ClothMaterial(true));
-  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
-  spec.material.damping = {0.002, 0.002};
+  auto spec = testing::PinnedDampedCloth(0.1, 12);
   spec.solver.linear_solver = solver;
   spec.solver.preconditioner = pc;
   spec.solver.ssor_omega = omega;

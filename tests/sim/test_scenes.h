@@ -27,6 +27,14 @@ inline SceneSpec GridScene(double sx, double sy, int nx, int ny, const Material&
   return spec;
 }
 
+// An n x n cloth of side `size` with bending, edges x- and y- pinned (the paper's figure-8
+// set-up) and 2 ms of viscosity in stretch and bending
+inline SceneSpec PinnedDampedCloth(double size, int n) {
+  SceneSpec spec = GridScene(size, size, n, n, ClothMaterial(true));
+  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
+  spec.material.damping = {0.002, 0.002};
+  return spec;
+}
 
 inline Model CompileOrDie(const SceneSpec& spec) {
   auto model = Compile(spec);

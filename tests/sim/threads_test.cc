@@ -13,9 +13,7 @@ namespace fabric::sim {
 namespace {
 
 State PressAndRun(int threads, int steps, PreconditionerType preconditioner) {
-  auto spec = testing::GridScene(0.2, 0.2, 24, 24, testing::ClothMaterial(true));
-  PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
-  spec.material.damping = {0.002, 0.002};
+  auto spec = testing::PinnedDampedCloth(0.2, 24);
   spec.solver.threads = threads;
   spec.solver.preconditioner = preconditioner;
   spec.solver.tolerance = 1e-8;
