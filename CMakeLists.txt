@@ -9,6 +9,10 @@ option(FABRIC_BUILD_BENCH "Build fabric-bench (needs the tools)" ON)
 option(FABRIC_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(FABRIC_BUILD_CLIENT "Build the haptic client, device link and emulator (client/)" ON)
 option(FABRIC_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+# The solver's SSOR sweeps are written for 4-wide double registers (AVX): built for the machine
+# that runs it, they are about 1.5x faster than for the x86-64 baseline (docs/performance.md).
+# Turn it off for a binary that must run on another machine.
+option(FABRIC_NATIVE_ARCH "Compile for this machine's instruction set (-march=native)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +31,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(FABRIC_WERROR)
   target_compile_options(fabric_warnings INTERFACE -Werror)
+endif()
+if(FABRIC_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native FABRIC_HAS_MARCH_NATIVE)
+  if(FABRIC_HAS_MARCH_NATIVE)
+    # without AVX-512: the sweeps use 256-bit registers, and Eigen's 512-bit paths make GCC 12
+    # report false -Wmaybe-uninitialized warnings inside its own intrinsics header
+    add_compile_options(-march=native -mno-avx512f)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -105,20 +105,21 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   return out;
 }
 
-// The two-thread split of the vertices and triangles. The separator is the index band [a, b)
+// The split of the vertices and triangles (two threads run its parts at once; one thread
+// interleaves the parts' sweeps, whatever solver.threads says). The separator is the index band [a, b)
 // that leaves part 0 = [0, a) and part 1 = [b, nv) about as many vertices, with nothing below a
 // coupled to anything from b on; for a grid numbered row by row it is the two or three rows the
 // bending stencil reaches. A mesh numbered so that no narrow band exists (a separator over an
-// eighth of the vertices), or a tiny one, keeps everything in part 0: correct, one thread's
-// speed in the sweeps.
-ThreadSplit MakeThreadSplit(const Model& m, bool two_threads) {
+// eighth of the vertices), or a tiny one, keeps everything in part 0: correct, at the speed of
+// one sweep chain.
+ThreadSplit MakeThreadSplit(const Model& m) {
   const int nv = m.num_vertices;
   ThreadSplit split;
   split.part0_end = split.part1_begin = split.vertex_half = nv;
   for (int t = 0; t < m.num_triangles; ++t) split.triangles.push_back(t);
   split.triangles_part0_end = split.triangles_part1_end = m.num_triangles;
   split.blocks_part0_end = m.pattern.num_stored;
-  if (!two_threads || nv < 16) return split;
+  if (nv < 16) return split;
 
   // reach[a]: one past the largest column any row below a couples to
   std::vector<int> reach(nv + 1, 0);
@@ -258,7 +259,7 @@ Result<Model> Compile(const SceneSpec& spec) {
     const CurvatureOperators ops = MakeCurvatureOperators(m);
     m.bending = ToScalarCsr(BendingHessian(m, ops, *spec.material.bend));
   }
-  m.split = MakeThreadSplit(m, m.solver.threads == 2);
+  m.split = MakeThreadSplit(m);
   return m;
 }
 

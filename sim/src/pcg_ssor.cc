@@ -20,7 +20,9 @@
 // Any order gives a valid SSOR (another M), so the two-thread solve agrees with the one-thread
 // one to the tolerance, not bit for bit.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "parallel.h"
 #include "system.h"
@@ -28,143 +30,292 @@
 namespace fabric::sim::internal {
 namespace {
 
+// The sweeps work on the packed copies of State (four doubles a vertex, the fourth zero), as
+// GCC vector registers: a block times a vector is three multiply-adds of whole registers and a
+// bending entry one. Every helper is forced inline: the sweeps are a chain of short products,
+// and a call per product (what the compiler chose for Eigen's 4-vectors) cost more than them.
+using Packed = std::vector<Packed3>;
+// (without AVX, GCC warns that a 32-byte vector argument changes the ABI: these functions are
+// all inlined within this file, so there is no ABI to change)
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef double V4 __attribute__((vector_size(32)));
+#define FABRIC_INLINE [[gnu::always_inline]] inline
+
+FABRIC_INLINE V4 Load(const double* d) noexcept {
+  V4 v;
+  std::memcpy(&v, d, sizeof v);
+  return v;
+}
+FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }
+FABRIC_INLINE void Store(Packed3& x, V4 v) noexcept { std::memcpy(x.data(), &v, sizeof v); }
+FABRIC_INLINE double Sum(V4 v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+inline Packed3 Pack(const Eigen::Vector3d& v) noexcept { return Packed3(v.x(), v.y(), v.z(), 0.0); }
+inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {
+  PackedBlock b;
+  b.topRows<3>() = m;
+  b.row(3).setZero();
+  return b;
+}
+// B x, from B's columns
+FABRIC_INLINE V4 Times(const PackedBlock& b, V4 x) noexcept {
+  const double* c = b.data();
+  return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
+}
+
+// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row (the blocks scaled by
+// c_m), all left of its diagonal (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x,
+// b1·x, b2·x), so each column's products are summed lane by lane and reduced once per row) or
+// all right of it (B x: two interleaved sums, so that an addition need not wait for the one
+// before)
+template <bool kLeft>
+FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const Packed& x, int begin, int end) noexcept {
+  const BlockPattern& p = model.pattern;
+  const PackedBlock* blocks = state.ssor_blocks.data();
+  if constexpr (kLeft) {
+    V4 c0 = {}, c1 = {}, c2 = {};
+    for (int k = begin; k < end; ++k) {
+      const double* b = blocks[p.block[k]].data();
+      const V4 xj = Load(x[p.col[k]]);
+      c0 += Load(b) * xj;
+      c1 += Load(b + 4) * xj;
+      c2 += Load(b + 8) * xj;
+    }
+    return V4{Sum(c0), Sum(c1), Sum(c2), 0.0};
+  } else {
+    V4 even = {}, odd = {};
+    int k = begin;
+    for (; k + 1 < end; k += 2) {
+      even += Times(blocks[p.block[k]], Load(x[p.col[k]]));
+      odd += Times(blocks[p.block[k + 1]], Load(x[p.col[k + 1]]));
+    }
+    if (k < end) even += Times(blocks[p.block[k]], Load(x[p.col[k]]));
+    return even + odd;
+  }
+}
+
+// Σ_k K_b(i, k) x_k over the bending slots [begin, end) of a row
+FABRIC_INLINE V4 BendingSlots(const ScalarCsr& kb, const Packed& x, int begin, int end) noexcept {
+  V4 even = {}, odd = {};
+  int k = begin;
+  for (; k + 1 < end; k += 2) {
+    even += kb.value[k] * Load(x[kb.col[k]]);
+    odd += kb.value[k + 1] * Load(x[kb.col[k + 1]]);
+  }
+  if (k < end) even += kb.value[k] * Load(x[kb.col[k]]);
+  return even + odd;
+}
+
 // c_m Σ K_ij x_j + c_b Σ K_b,ij x_j over the membrane slots [mb, me) and the bending slots
 // [bb, be) of a row, all left of its diagonal (kLower) or all right of it
 template <bool kLower>
-inline Eigen::Vector3d OffDiagonalSlots(const Model& model, const State& state, const Eigen::VectorXd& x, int mb,
-                                        int me, int bb, int be) noexcept {
-  Eigen::Vector3d sum = state.membrane_coeff * MembraneSlots<kLower>(model, state, x, mb, me);
-  if (model.components.bending) sum += state.bending_coeff * BendingTerms(model.bending, x, bb, be);
+FABRIC_INLINE V4 OffDiagonalSlots(const Model& model, const State& state, const Packed& x, int mb, int me, int bb,
+                                  int be) noexcept {
+  V4 sum = MembraneSlots<kLower>(model, state, x, mb, me);
+  if (model.components.bending) sum += state.bending_coeff * BendingSlots(model.bending, x, bb, be);
   return sum;
 }
 
 // Σ_{j<i} A_ij x_j (lower) or Σ_{j>i} A_ij x_j (upper), without the mass (diagonal only)
 template <bool kLower>
-inline Eigen::Vector3d OffDiagonalRow(const Model& model, const State& state, const Eigen::VectorXd& x,
-                                      int i) noexcept {
+FABRIC_INLINE V4 OffDiagonalRow(const Model& model, const State& state, const Packed& x, int i) noexcept {
   const BlockPattern& p = model.pattern;
   const ScalarCsr& kb = model.bending;
+  const bool bending = model.components.bending;
   if constexpr (kLower) {
-    return OffDiagonalSlots<true>(model, state, x, p.row_start[i], p.diag[i], model.components.bending ? kb.row_start[i] : 0,
-                                  model.components.bending ? kb.lower_end[i] : 0);
+    return OffDiagonalSlots<true>(model, state, x, p.row_start[i], p.diag[i], bending ? kb.row_start[i] : 0,
+                                  bending ? kb.lower_end[i] : 0);
   } else {
-    return OffDiagonalSlots<false>(model, state, x, p.diag[i] + 1, p.row_start[i + 1],
-                                   model.components.bending ? kb.upper_begin[i] : 0,
-                                   model.components.bending ? kb.row_start[i + 1] : 0);
+    return OffDiagonalSlots<false>(model, state, x, p.diag[i] + 1, p.row_start[i + 1], bending ? kb.upper_begin[i] : 0,
+                                   bending ? kb.row_start[i + 1] : 0);
   }
 }
 
 // A separator row's upper part splits at part 1's first column: the slots before it (the
 // separator rows above, visited later) and from it on (part 1, visited earlier)
-inline Eigen::Vector3d SeparatorUpperNear(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+inline V4 SeparatorUpperNear(const Model& model, const State& state, const Packed& x, int i) noexcept {
   const ThreadSplit& s = model.split;
   const int r = i - s.part0_end;
+  const bool bending = model.components.bending;
   return OffDiagonalSlots<false>(model, state, x, model.pattern.diag[i] + 1, s.separator_membrane_far[r],
-                                 model.components.bending ? model.bending.upper_begin[i] : 0,
-                                 model.components.bending ? s.separator_bending_far[r] : 0);
+                                 bending ? model.bending.upper_begin[i] : 0, bending ? s.separator_bending_far[r] : 0);
 }
-inline Eigen::Vector3d SeparatorUpperFar(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+inline V4 SeparatorUpperFar(const Model& model, const State& state, const Packed& x, int i) noexcept {
   const ThreadSplit& s = model.split;
   const int r = i - s.part0_end;
+  const bool bending = model.components.bending;
   return OffDiagonalSlots<false>(model, state, x, s.separator_membrane_far[r], model.pattern.row_start[i + 1],
-                                 model.components.bending ? s.separator_bending_far[r] : 0,
-                                 model.components.bending ? model.bending.row_start[i + 1] : 0);
+                                 bending ? s.separator_bending_far[r] : 0, bending ? model.bending.row_start[i + 1] : 0);
 }
 
 // The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
-// descending (at once, on two threads), then the separator ascending; the backward sweep in the
-// reverse order. A row's "earlier" terms are those of the vertices visited before it: for part 0
-// its lower part, for part 1 its upper part (part 1 runs backwards), for a separator row all of
-// part 0 and part 1 and the separator rows below it.
+// descending (at once: on two threads, or interleaved on one), then the separator ascending;
+// the backward sweep in the reverse order. A row's "earlier" terms are those of the vertices
+// visited before it: for part 0 its lower part, for part 1 its upper part (part 1 runs
+// backwards), for a separator row all of part 0 and part 1 and the separator rows below it.
 
-// One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j)
+// One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j); adds y_i ∘ u_i to dot
+// lane by lane (y null: nothing)
 template <typename Earlier>
-inline void ForwardRow(const State& state, const Eigen::VectorXd& src, const Eigen::VectorXd* t,
-                       Eigen::VectorXd& u, int i, Earlier&& earlier) noexcept {
-  Eigen::Vector3d w = src.segment<3>(3 * i);
-  if (t) w -= state.diag_block[i] * t->segment<3>(3 * i);
-  u.segment<3>(3 * i) = state.precond[i] * (w - earlier(i));
-}
-
-// u = E⁻¹ w with w = src - G t (or w = src when t is null), over one part; returns Σ y_i·u_i
-// (y null: 0)
-double ForwardPart(const Model& model, const State& state, int part, const Eigen::VectorXd& src,
-                   const Eigen::VectorXd* t, Eigen::VectorXd& u, const Eigen::VectorXd* y) noexcept {
-  const ThreadSplit& s = model.split;
-  double dot = 0.0;
-  if (part == 0) {
-    for (int i = 0; i < s.part0_end; ++i) {
-      ForwardRow(state, src, t, u, i, [&](int r) { return OffDiagonalRow<true>(model, state, u, r); });
-      if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
-    }
-  } else {
-    for (int i = model.num_vertices - 1; i >= s.part1_begin; --i) {
-      ForwardRow(state, src, t, u, i, [&](int r) { return OffDiagonalRow<false>(model, state, u, r); });
-      if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
-    }
-  }
-  return dot;
-}
-double ForwardSeparator(const Model& model, const State& state, const Eigen::VectorXd& src,
-                        const Eigen::VectorXd* t, Eigen::VectorXd& u, const Eigen::VectorXd* y) noexcept {
-  const ThreadSplit& s = model.split;
-  double dot = 0.0;
-  for (int i = s.part0_end; i < s.part1_begin; ++i) {
-    ForwardRow(state, src, t, u, i, [&](int r) {
-      return Eigen::Vector3d(OffDiagonalRow<true>(model, state, u, r) + SeparatorUpperFar(model, state, u, r));
-    });
-    if (y) dot += y->segment<3>(3 * i).dot(u.segment<3>(3 * i));
-  }
-  return dot;
+FABRIC_INLINE void ForwardRow(const State& state, const Packed& src, const Packed* t, Packed& u, const Packed* y,
+                              V4& dot, int i, Earlier&& earlier) noexcept {
+  V4 w = Load(src[i]);
+  if (t) w -= Times(state.ssor_diag[i], Load((*t)[i]));
+  const V4 ui = Times(state.ssor_precond[i], w - earlier(i));
+  Store(u[i], ui);
+  if (y) dot += Load((*y)[i]) * ui;
 }
 
 // t = E⁻ᵀ p, one row: first p_i = z_i + β p_i when a direction update is pending (z null: none),
-// then t_i = P_i (p_i - Σ_later A_ij t_j); returns p_i·t_i
+// then t_i = P_i (p_i - Σ_later A_ij t_j); adds p_i ∘ t_i to dot
 template <typename Later>
-inline double BackwardRow(const State& state, Eigen::VectorXd& p, const Eigen::VectorXd* z, double beta,
-                          Eigen::VectorXd& t, int i, Later&& later) noexcept {
-  if (z) p.segment<3>(3 * i) = z->segment<3>(3 * i) + beta * p.segment<3>(3 * i);
-  t.segment<3>(3 * i) = state.precond[i] * (p.segment<3>(3 * i) - later(i));
-  return p.segment<3>(3 * i).dot(t.segment<3>(3 * i));
+FABRIC_INLINE void BackwardRow(const State& state, Packed& p, const Packed* z, double beta, Packed& t, V4& dot, int i,
+                               Later&& later) noexcept {
+  V4 pi = Load(p[i]);
+  if (z) {
+    pi = Load((*z)[i]) + beta * pi;
+    Store(p[i], pi);
+  }
+  const V4 ti = Times(state.ssor_precond[i], pi - later(i));
+  Store(t[i], ti);
+  dot += pi * ti;
 }
 
-double BackwardSeparator(const Model& model, const State& state, Eigen::VectorXd& p, const Eigen::VectorXd* z,
-                         double beta, Eigen::VectorXd& t) noexcept {
-  const ThreadSplit& s = model.split;
-  double dot = 0.0;
-  for (int i = s.part1_begin - 1; i >= s.part0_end; --i) {
-    dot += BackwardRow(state, p, z, beta, t, i, [&](int r) { return SeparatorUpperNear(model, state, t, r); });
-  }
-  return dot;
+int PartSize(const Model& model, int part) noexcept {
+  return part == 0 ? model.split.part0_end : model.num_vertices - model.split.part1_begin;
 }
-double BackwardPart(const Model& model, const State& state, int part, Eigen::VectorXd& p, const Eigen::VectorXd* z,
-                    double beta, Eigen::VectorXd& t) noexcept {
-  const ThreadSplit& s = model.split;
-  double dot = 0.0;
-  if (part == 0) {
-    for (int i = s.part0_end - 1; i >= 0; --i) {
-      dot += BackwardRow(state, p, z, beta, t, i, [&](int r) { return OffDiagonalRow<false>(model, state, t, r); });
-    }
-  } else {
-    for (int i = s.part1_begin; i < model.num_vertices; ++i) {
-      dot += BackwardRow(state, p, z, beta, t, i, [&](int r) { return OffDiagonalRow<true>(model, state, t, r); });
-    }
+
+// The k-th row a part visits in the forward sweep (part 0 ascending, part 1 descending), with
+// the lower part of A (kPart 0) or its upper part (kPart 1) as the rows visited before it
+template <int kPart>
+struct ForwardStep {
+  const Model& model;
+  const State& state;
+  const Packed& src;
+  const Packed* t;
+  Packed& u;
+  const Packed* y;
+  V4 dot = {};
+  FABRIC_INLINE void operator()(int k) noexcept {
+    const int i = kPart == 0 ? k : model.num_vertices - 1 - k;
+    ForwardRow(state, src, t, u, y, dot, i, [&](int r) { return OffDiagonalRow<kPart == 0>(model, state, u, r); });
   }
-  return dot;
+};
+// The same for the backward sweep (part 0 descending, part 1 ascending)
+template <int kPart>
+struct BackwardStep {
+  const Model& model;
+  const State& state;
+  Packed& p;
+  const Packed* z;
+  double beta;
+  Packed& t;
+  V4 dot = {};
+  FABRIC_INLINE void operator()(int k) noexcept {
+    const int i = kPart == 0 ? model.split.part0_end - 1 - k : model.split.part1_begin + k;
+    BackwardRow(state, p, z, beta, t, dot, i, [&](int r) { return OffDiagonalRow<kPart == 1>(model, state, t, r); });
+  }
+};
+
+// Runs the steps of one part, or of both parts in one loop, a row of each in turn: a sweep is a
+// recurrence (a row needs the row just before it), bound by its latency, and two independent
+// ones keep the core busy with one while the other waits.
+template <typename Step>
+void RunPart(int n, Step& step) noexcept {
+  for (int k = 0; k < n; ++k) step(k);
+}
+template <typename Step0, typename Step1>
+void RunInterleaved(int n0, Step0& step0, int n1, Step1& step1) noexcept {
+  const int both = std::min(n0, n1);
+  for (int k = 0; k < both; ++k) {
+    step0(k);
+    step1(k);
+  }
+  for (int k = both; k < n0; ++k) step0(k);
+  for (int k = both; k < n1; ++k) step1(k);
+}
+
+// The separator's rows, after (forward) or before (backward) both parts, on one thread
+double ForwardSeparator(const Model& model, const State& state, const Packed& src, const Packed* t, Packed& u,
+                        const Packed* y) noexcept {
+  const ThreadSplit& s = model.split;
+  V4 dot = {};
+  for (int i = s.part0_end; i < s.part1_begin; ++i) {
+    ForwardRow(state, src, t, u, y, dot, i, [&](int r) {
+      return OffDiagonalRow<true>(model, state, u, r) + SeparatorUpperFar(model, state, u, r);
+    });
+  }
+  return Sum(dot);
+}
+double BackwardSeparator(const Model& model, const State& state, Packed& p, const Packed* z, double beta,
+                         Packed& t) noexcept {
+  const ThreadSplit& s = model.split;
+  V4 dot = {};
+  for (int i = s.part1_begin - 1; i >= s.part0_end; --i) {
+    BackwardRow(state, p, z, beta, t, dot, i, [&](int r) { return SeparatorUpperNear(model, state, t, r); });
+  }
+  return Sum(dot);
+}
+
+// u = E⁻¹ w with w = src - G t (or w = src when t is null) over both parts, then the
+// separator; returns Σ y_i·u_i (y null: 0). With `back` (p, z, β, t), the backward sweep
+// t = E⁻ᵀ p of the same iteration runs first, part by part, and its p·t is added.
+struct BackwardArgs {
+  Packed& p;
+  const Packed* z;
+  double beta;
+  Packed& t;
+};
+double Sweeps(const Model& model, const State& state, BackwardArgs* back, const Packed& src, const Packed* t,
+              Packed& u, const Packed* y) noexcept {
+  const int n0 = PartSize(model, 0), n1 = PartSize(model, 1);
+  double dot = back ? BackwardSeparator(model, state, back->p, back->z, back->beta, back->t) : 0.0;
+  ForwardStep<0> forward0{model, state, src, t, u, y};
+  ForwardStep<1> forward1{model, state, src, t, u, y};
+  if (state.workers) {
+    double part[2] = {0.0, 0.0};
+    RunParts(state, [&](int m) {
+      if (back) {
+        if (m == 0) {
+          BackwardStep<0> step{model, state, back->p, back->z, back->beta, back->t};
+          RunPart(n0, step);
+          part[m] = Sum(step.dot);
+        } else {
+          BackwardStep<1> step{model, state, back->p, back->z, back->beta, back->t};
+          RunPart(n1, step);
+          part[m] = Sum(step.dot);
+        }
+      }
+      m == 0 ? RunPart(n0, forward0) : RunPart(n1, forward1);
+    });
+    dot += part[0] + part[1];
+  } else {
+    if (back) {
+      BackwardStep<0> step0{model, state, back->p, back->z, back->beta, back->t};
+      BackwardStep<1> step1{model, state, back->p, back->z, back->beta, back->t};
+      RunInterleaved(n0, step0, n1, step1);
+      dot += Sum(step0.dot) + Sum(step1.dot);
+    }
+    RunInterleaved(n0, forward0, n1, forward1);
+  }
+  dot += Sum(forward0.dot) + Sum(forward1.dot);
+  return dot + ForwardSeparator(model, state, src, t, u, y);
 }
 
 // u = E⁻¹ src over the whole cloth
-void ForwardSweep(const Model& model, const State& state, const Eigen::VectorXd& src, Eigen::VectorXd& u) noexcept {
-  RunParts(state, [&](int k) { ForwardPart(model, state, k, src, nullptr, u, nullptr); });
-  ForwardSeparator(model, state, src, nullptr, u, nullptr);
+void ForwardSweep(const Model& model, const State& state, const Packed& src, Packed& u) noexcept {
+  Sweeps(model, state, nullptr, src, nullptr, u, nullptr);
 }
 
 // x' G x
-double GNorm2(const Model& model, const State& state, const Eigen::VectorXd& x) noexcept {
+double GNorm2(const Model& model, const State& state, const Packed& x) noexcept {
   return ParallelSum(state, model.num_vertices, [&](int begin, int end) {
-    double sum = 0.0;
-    for (int i = begin; i < end; ++i) sum += x.segment<3>(3 * i).dot(state.diag_block[i] * x.segment<3>(3 * i));
-    return sum;
+    V4 sum = {};
+    for (int i = begin; i < end; ++i) {
+      const V4 xi = Load(x[i]);
+      sum += xi * Times(state.ssor_diag[i], xi);
+    }
+    return Sum(sum);
   });
 }
 
@@ -202,37 +353,45 @@ bool BuildSsor(const Model& model, State& state) noexcept {
       Eigen::Matrix3d inverse;
       if (!InvertSpd(free ? sas : Eigen::Matrix3d(sas + (Eigen::Matrix3d::Identity() - s)), inverse)) {
         ok[part] = false;
-        state.precond[i].setZero();
-        state.diag_block[i].setZero();
+        state.ssor_precond[i].setZero();
+        state.ssor_diag[i].setZero();
         continue;
       }
-      state.precond[i] = free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s);
-      state.diag_block[i] = g_scale * sas;
+      state.ssor_precond[i] = Pack(free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s));
+      state.ssor_diag[i] = Pack(Eigen::Matrix3d(g_scale * sas));
     }
+  });
+  // the membrane blocks the sweeps read, scaled and packed (the diagonal ones too: a block's
+  // index is its slot's, and the copy is cheap next to the sweeps that read it)
+  ParallelFor(state, model.pattern.num_stored, [&](int begin, int end, int) {
+    for (int b = begin; b < end; ++b) state.ssor_blocks[b] = Pack(Eigen::Matrix3d(state.membrane_coeff * state.stiffness_blocks[b]));
   });
   return ok[0] && ok[1];
 }
 
 SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) noexcept {
   Eigen::VectorXd& dv = state.dv;
-  Eigen::VectorXd& r = state.pcg_r;  // r̃
-  Eigen::VectorXd& p = state.pcg_c;  // search direction p̃
-  Eigen::VectorXd& u = state.pcg_q;  // E⁻¹ (p̃ - G t), then z̃ = G r̃
-  Eigen::VectorXd& t = state.pcg_s;  // E⁻ᵀ p̃, and scratch
+  Packed& r = state.ssor_r;  // r̃
+  Packed& p = state.ssor_p;  // search direction p̃
+  Packed& u = state.ssor_u;  // E⁻¹ (p̃ - G t), then z̃ = G r̃
+  Packed& t = state.ssor_t;  // E⁻ᵀ p̃, and scratch
   const int nv = model.num_vertices;
 
-  // prescribed part (I - S) z, and b' = S (b - A (I - S) z), the residual of a zero guess
-  ZeroGuessResidual(model, state, u, t);
-  // dv = S dv_warm + (I - S) z
+  // prescribed part q = (I - S) z, and b' = S (b - A q), the residual of a zero guess
+  Eigen::VectorXd& q = state.pcg_q;
+  Eigen::VectorXd& b0 = state.pcg_s;
+  ZeroGuessResidual(model, state, q, b0);
+  // dv = S dv_warm + q
   ApplyFilter(state, dv);
-  dv += u;
+  dv += q;
   // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
+  for (int i = 0; i < nv; ++i) t[i] = Pack(Eigen::Vector3d(b0.segment<3>(3 * i)));
   ForwardSweep(model, state, t, r);
   const double delta0 = GNorm2(model, state, r);
   // r = S (b - A dv), r̃ = E⁻¹ r
   ParallelFor(state, nv, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
-      t.segment<3>(3 * i) = Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i));
+      t[i] = Pack(Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i)));
     }
   });
   ForwardSweep(model, state, t, r);
@@ -241,13 +400,13 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
   // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
   double delta = ParallelSum(state, nv, [&](int begin, int end) {
-    double d = 0.0;
+    V4 d = {};
     for (int i = begin; i < end; ++i) {
-      const Eigen::Vector3d zi = state.diag_block[i] * r.segment<3>(3 * i);
-      p.segment<3>(3 * i) = zi;
-      d += r.segment<3>(3 * i).dot(zi);
+      const V4 ri = Load(r[i]), zi = Times(state.ssor_diag[i], ri);
+      Store(p[i], zi);
+      d += ri * zi;
     }
-    return d;
+    return Sum(d);
   });
   if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
     stats.indefinite = true;
@@ -259,27 +418,22 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   while (delta > stop && k < max_iterations) {
     // p̃ = z̃ + β p̃ (from the second iteration on, row by row inside the backward sweep), and
     // q̃ = Ã p̃ = t + u,  t = E⁻ᵀ p̃,  u = E⁻¹ (p̃ - G t);  p̃'q̃ = p̃'t + p̃'u
-    const Eigen::VectorXd* z = k > 0 ? &u : nullptr;
-    double pq = BackwardSeparator(model, state, p, z, beta, t);
-    double part[2];
-    RunParts(state, [&](int m) {
-      part[m] = BackwardPart(model, state, m, p, z, beta, t);
-      part[m] += ForwardPart(model, state, m, p, &t, u, &p);
-    });
-    pq += part[0] + part[1] + ForwardSeparator(model, state, p, &t, u, &p);
+    BackwardArgs back{p, k > 0 ? &u : nullptr, beta, t};
+    const double pq = Sweeps(model, state, &back, p, &t, u, &p);
     if (!(pq > 0.0)) return EndedAt(stats, k, delta, stop, true);  // loss of positive definiteness (or NaN)
     const double alpha = delta / pq;
     // dv += α t;  r̃ -= α q̃;  z̃ = G r̃ (into u, read row by row first);  δ = r̃' z̃
     const double delta_new = ParallelSum(state, nv, [&](int begin, int end) {
-      double d = 0.0;
+      V4 d = {};
       for (int i = begin; i < end; ++i) {
-        dv.segment<3>(3 * i) += alpha * t.segment<3>(3 * i);
-        const Eigen::Vector3d ri = r.segment<3>(3 * i) - alpha * (u.segment<3>(3 * i) + t.segment<3>(3 * i));
-        r.segment<3>(3 * i) = ri;
-        u.segment<3>(3 * i) = state.diag_block[i] * ri;
-        d += ri.dot(u.segment<3>(3 * i));
+        const V4 ti = Load(t[i]);
+        dv.segment<3>(3 * i) += alpha * t[i].head<3>();
+        const V4 ri = Load(r[i]) - alpha * (Load(u[i]) + ti), zi = Times(state.ssor_diag[i], ri);
+        Store(r[i], ri);
+        Store(u[i], zi);
+        d += ri * zi;
       }
-      return d;
+      return Sum(d);
     });
     beta = delta_new / delta;
     delta = delta_new;

@@ -56,9 +56,13 @@ State MakeState(const Model& model) {
   s.filter_p.assign(nv, Eigen::Vector3d::Zero());
   s.filter_q.assign(nv, Eigen::Vector3d::Zero());
   s.z = Eigen::VectorXd::Zero(n);
-  s.precond.assign(nv, Eigen::Matrix3d::Identity());
-  if (model.solver.preconditioner == PreconditionerType::kSsor) {
-    s.diag_block.assign(nv, Eigen::Matrix3d::Zero());
+  if (model.solver.preconditioner != PreconditionerType::kSsor) {
+    s.precond.assign(nv, Eigen::Matrix3d::Identity());
+  } else {
+    s.ssor_blocks.assign(model.pattern.num_stored, PackedBlock::Zero());
+    s.ssor_precond.assign(nv, PackedBlock::Zero());
+    s.ssor_diag.assign(nv, PackedBlock::Zero());
+    for (auto* v : {&s.ssor_r, &s.ssor_p, &s.ssor_u, &s.ssor_t}) v->assign(nv, Packed3::Zero());
   }
   s.pcg_r = Eigen::VectorXd::Zero(n);
   s.pcg_c = Eigen::VectorXd::Zero(n);

@@ -157,8 +157,9 @@ inline SolveStats EndedAt(SolveStats stats, int k, double delta, double stop, bo
 bool BuildPreconditioner(const Model& model, State& state) noexcept;
 // Inverts the diagonal blocks of A into state.precond (block Jacobi).
 bool BuildBlockJacobi(const Model& model, State& state) noexcept;
-// The SSOR factors of the filtered system: state.precond = ω D̂⁻¹ S, state.diag_block =
-// ((2 - ω) / ω) S A_ii S, with D̂ = S A_ii S + (I - S) per vertex.
+// The SSOR factors of the filtered system, packed: state.ssor_precond = ω D̂⁻¹ S,
+// state.ssor_diag = ((2 - ω) / ω) S A_ii S, with D̂ = S A_ii S + (I - S) per vertex, and the
+// membrane blocks scaled by c_m into state.ssor_blocks.
 bool BuildSsor(const Model& model, State& state) noexcept;
 
 // The filtered PCG of Baraff & Witkin with the initial guess of Ascher & Boxerman. Solves for

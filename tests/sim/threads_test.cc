@@ -1,9 +1,9 @@
-// The two-thread step computes the same step as the single-thread one. With block Jacobi the
-// two differ only in the order of the dot products' partial sums: a few ulps per iteration,
-// which can end a solve one iteration sooner or later. With SSOR the two threads sweep the
-// vertices in another order (Model::split), a different preconditioner of the same system, so
-// the runs agree to the solver's tolerance. The split itself is checked: its parts share no
-// block of A and its triangle groups write disjoint rows.
+// The two-thread step computes the same step as the single-thread one. Both sweep the SSOR in
+// the same order (Model::split: one thread interleaves the two parts that two threads run at
+// once), so with either preconditioner the two differ only in the order of the dot products'
+// partial sums: a few ulps per iteration, which can end a solve one iteration sooner or later.
+// The split itself is checked: its parts share no block of A and its triangle groups write
+// disjoint rows.
 #include <gtest/gtest.h>
 
 #include "fabric/sim/contact.h"
@@ -46,14 +46,13 @@ void ExpectSameRun(PreconditionerType preconditioner, double position_tolerance)
   EXPECT_EQ(one.fingers[0].contacts.size(), two.fingers[0].contacts.size());
 }
 
-// stated tolerances: 1e-7 m/s in velocity, and in position 1e-9 of the cloth size for block
-// Jacobi (round-off: 9.9e-12 m measured) and 1e-8, the PCG tolerance, for SSOR (another
-// preconditioner: 4.8e-10 m measured)
+// stated tolerances: 1e-7 m/s in velocity and 1e-9 of the cloth size in position (round-off;
+// measured with -march=native: block Jacobi 2.4e-11 m, SSOR 1.3e-15 m)
 TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithBlockJacobi) {
   ExpectSameRun(PreconditionerType::kBlockJacobi, 1e-9);
 }
 
-TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithSsor) { ExpectSameRun(PreconditionerType::kSsor, 1e-8); }
+TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithSsor) { ExpectSameRun(PreconditionerType::kSsor, 1e-9); }
 
 TEST(Threads, SplitPartsShareNoBlockAndTheSeparatorIsNarrow) {
   auto spec = testing::GridScene(0.2, 0.2, 32, 32, testing::ClothMaterial(true));
@@ -94,8 +93,23 @@ TEST(Threads, SplitPartsShareNoBlockAndTheSeparatorIsNarrow) {
   EXPECT_LT(m.num_triangles - s.triangles_part1_end, m.num_triangles / 8);  // few straddle
 }
 
-TEST(Threads, OneThreadKeepsEverythingInPartZero) {
-  const Model m = testing::CompileOrDie(testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true)));
+TEST(Threads, OneThreadSweepsInTheTwoThreadOrder) {
+  auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
+  const Model one = testing::CompileOrDie(spec);
+  spec.solver.threads = 2;
+  const Model two = testing::CompileOrDie(spec);
+  EXPECT_LT(one.split.part0_end, one.num_vertices);  // split, though one thread runs it
+  EXPECT_EQ(one.split.part0_end, two.split.part0_end);
+  EXPECT_EQ(one.split.part1_begin, two.split.part1_begin);
+  EXPECT_EQ(one.split.separator_membrane_far, two.split.separator_membrane_far);
+  EXPECT_EQ(one.split.separator_bending_far, two.split.separator_bending_far);
+  EXPECT_EQ(one.split.triangles, two.split.triangles);
+}
+
+TEST(Threads, ATinyMeshKeepsEverythingInPartZero) {
+  auto spec = testing::GridScene(0.2, 0.2, 3, 3, testing::ClothMaterial(true));
+  spec.solver.threads = 2;
+  const Model m = testing::CompileOrDie(spec);
   EXPECT_EQ(m.split.part0_end, m.num_vertices);
   EXPECT_EQ(m.split.part1_begin, m.num_vertices);
   EXPECT_EQ(m.split.triangles_part0_end, m.num_triangles);

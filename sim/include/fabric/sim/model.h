@@ -51,13 +51,14 @@ struct ScalarCsr {
   std::vector<int> lower_end, upper_begin;  // (n)
 };
 
-// How a step splits its work over two threads (solver.threads == 2). With one thread, part 0
-// holds everything and the other ranges are empty.
+// How a step splits its work over two threads (solver.threads == 2); one thread sweeps the
+// SSOR in the same order. A mesh without a narrow separator (or a tiny one) has everything in
+// part 0 and the other ranges empty.
 struct ThreadSplit {
   // Vertex index ranges: part 0 [0, part0_end), the separator [part0_end, part1_begin), part 1
   // [part1_begin, nv). No block of A (membrane or bending) couples part 0 with part 1, so the
-  // SSOR sweeps visit both parts at once, part 0 ascending and part 1 descending, and then the
-  // separator (a few grid rows) on one thread.
+  // SSOR sweeps visit both parts at once, part 0 ascending and part 1 descending (on two
+  // threads, or interleaved row by row on one), and then the separator (a few grid rows).
   int part0_end = 0;
   int part1_begin = 0;
   // per separator row: its first membrane slot and bending slot with a column in part 1

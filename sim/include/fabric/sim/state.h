@@ -65,6 +65,10 @@ struct VertexContact {
   double ahead_speed = 0.0;
 };
 
+// A 3-vector and a 3x3 matrix padded to four rows, the fourth always zero (the SSOR's layout)
+using Packed3 = Eigen::Vector4d;
+using PackedBlock = Eigen::Matrix<double, 4, 3>;
+
 struct SolveStats {
   int iterations = 0;
   double initial_residual = 0.0;  // sqrt(b' P b), the reference of the relative tolerance
@@ -110,9 +114,16 @@ struct State {
   Eigen::VectorXd z;  // prescribed velocity change in the constrained directions   (3 nv)
 
   // PCG vectors
-  std::vector<Eigen::Matrix3d> precond;  // inverse diagonal blocks (SSOR: ω D̂⁻¹ S)   (nv)
-  std::vector<Eigen::Matrix3d> diag_block;  // SSOR only: ((2 - ω) / ω) S A_ii S   (nv)
+  std::vector<Eigen::Matrix3d> precond;  // block Jacobi: inverse diagonal blocks   (nv)
   Eigen::VectorXd pcg_r, pcg_c, pcg_q, pcg_s;  // (3 nv)
+
+  // The SSOR's operands, packed four doubles to a vertex (x, y, z, 0) so that a 3x3 block
+  // times a vector is three SIMD multiply-adds on whole registers (SSOR only, else empty):
+  // the membrane blocks scaled by membrane_coeff (as stiffness_blocks), P_i = ω D̂_i⁻¹ S_i and
+  // G_i = ((2 - ω) / ω) S_i A_ii S_i per vertex, and the PCG's vectors
+  std::vector<PackedBlock> ssor_blocks;          // (model.pattern.num_stored)
+  std::vector<PackedBlock> ssor_precond, ssor_diag;  // (nv)
+  std::vector<Packed3> ssor_r, ssor_p, ssor_u, ssor_t;  // (nv)
 
   // fingertips, one per model finger (all empty in a scene without fingers)
   std::vector<FingerState> fingers;
