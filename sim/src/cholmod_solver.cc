@@ -92,7 +92,7 @@ bool CholmodSolver::Solve(const Model& model, State& state) {
   auto* values = static_cast<double*>(im.matrix->x);
   for (const auto& blk : im.blocks) {
     Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-    if (blk.membrane_slot >= 0) a += state.membrane_coeff * state.stiffness_blocks[blk.membrane_slot];
+    if (blk.membrane_slot >= 0) a += state.membrane_coeff * state.stiffness_blocks[blk.membrane_slot].topRows<3>();
     if (blk.bending_index >= 0) {
       a.diagonal().array() += state.bending_coeff * model.bending.value[blk.bending_index];
     }

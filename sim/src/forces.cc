@@ -30,7 +30,7 @@ void AddTriangle(const Model& model, State& state, int t, RotationUpdate rotatio
     for (int b = a; b < 3; ++b) {
       Eigen::Matrix3d k = R * e.stiffness.block<2, 2>(2 * a, 2 * b) * R.transpose();
       k.diagonal().array() += geometric(a, b);
-      Eigen::Matrix3d& stored = state.stiffness_blocks[e.slot[3 * a + b]];
+      auto stored = state.stiffness_blocks[e.slot[3 * a + b]].topRows<3>();
       if (e.v[a] <= e.v[b]) {
         stored += k;
       } else {

@@ -63,15 +63,14 @@ FABRIC_INLINE V4 Times(const PackedBlock& b, V4 x) noexcept {
   return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
 }
 
-// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row (the blocks scaled by
-// c_m), all left of its diagonal (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x,
+// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row, all left of its diagonal (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x,
 // b1·x, b2·x), so each column's products are summed lane by lane and reduced once per row) or
 // all right of it (B x: two interleaved sums, so that an addition need not wait for the one
 // before)
 template <bool kLeft>
 FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const Packed& x, int begin, int end) noexcept {
   const BlockPattern& p = model.pattern;
-  const PackedBlock* blocks = state.ssor_blocks.data();
+  const PackedBlock* blocks = state.stiffness_blocks.data();
   if constexpr (kLeft) {
     V4 c0 = {}, c1 = {}, c2 = {};
     for (int k = begin; k < end; ++k) {
@@ -111,7 +110,7 @@ FABRIC_INLINE V4 BendingSlots(const ScalarCsr& kb, const Packed& x, int begin, i
 template <bool kLower>
 FABRIC_INLINE V4 OffDiagonalSlots(const Model& model, const State& state, const Packed& x, int mb, int me, int bb,
                                   int be) noexcept {
-  V4 sum = MembraneSlots<kLower>(model, state, x, mb, me);
+  V4 sum = state.membrane_coeff * MembraneSlots<kLower>(model, state, x, mb, me);
   if (model.components.bending) sum += state.bending_coeff * BendingSlots(model.bending, x, bb, be);
   return sum;
 }
@@ -360,11 +359,6 @@ bool BuildSsor(const Model& model, State& state) noexcept {
       state.ssor_precond[i] = Pack(free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s));
       state.ssor_diag[i] = Pack(Eigen::Matrix3d(g_scale * sas));
     }
-  });
-  // the membrane blocks the sweeps read, scaled and packed (the diagonal ones too: a block's
-  // index is its slot's, and the copy is cheap next to the sweeps that read it)
-  ParallelFor(state, model.pattern.num_stored, [&](int begin, int end, int) {
-    for (int b = begin; b < end; ++b) state.ssor_blocks[b] = Pack(Eigen::Matrix3d(state.membrane_coeff * state.stiffness_blocks[b]));
   });
   return ok[0] && ok[1];
 }

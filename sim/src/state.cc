@@ -51,7 +51,7 @@ State MakeState(const Model& model) {
     const Eigen::Vector3d u = (e.p1.x() * d - e.p1.y() * d_perp) / d.squaredNorm();
     s.rotation[t] << u, n3.cross(u);
   }
-  s.stiffness_blocks.assign(model.pattern.num_stored, Eigen::Matrix3d::Zero());
+  s.stiffness_blocks.assign(model.pattern.num_stored, PackedBlock::Zero());
   s.filter.assign(nv, FilterKind::kFree);
   s.filter_p.assign(nv, Eigen::Vector3d::Zero());
   s.filter_q.assign(nv, Eigen::Vector3d::Zero());
@@ -59,7 +59,6 @@ State MakeState(const Model& model) {
   if (model.solver.preconditioner != PreconditionerType::kSsor) {
     s.precond.assign(nv, Eigen::Matrix3d::Identity());
   } else {
-    s.ssor_blocks.assign(model.pattern.num_stored, PackedBlock::Zero());
     s.ssor_precond.assign(nv, PackedBlock::Zero());
     s.ssor_diag.assign(nv, PackedBlock::Zero());
     for (auto* v : {&s.ssor_r, &s.ssor_p, &s.ssor_u, &s.ssor_t}) v->assign(nv, Packed3::Zero());

@@ -93,7 +93,7 @@ void ZeroGuessResidual(const Model& model, const State& state, Eigen::VectorXd& 
     b.segment<3>(3 * j) -= model.mass[j] * qj;
     for (int k = p.row_start[j]; k < p.row_start[j + 1]; ++k) {
       const int i = p.col[k];
-      const Eigen::Matrix3d& stored = state.stiffness_blocks[p.block[k]];
+      const auto stored = state.stiffness_blocks[p.block[k]].topRows<3>();
       b.segment<3>(3 * i) -= state.membrane_coeff * (i <= j ? Eigen::Vector3d(stored * qj) : Eigen::Vector3d(stored.transpose() * qj));
     }
     if (!model.components.bending) continue;

@@ -68,7 +68,7 @@ inline Eigen::Vector3d MembraneSlots(const Model& model, const State& state, con
                                      int end) noexcept {
   const BlockPattern& p = model.pattern;
   return SumOfTerms(begin, end, [&](int k) -> Eigen::Vector3d {
-    const Eigen::Matrix3d& stored = state.stiffness_blocks[p.block[k]];
+    const auto stored = state.stiffness_blocks[p.block[k]].topRows<3>();
     if constexpr (kLeft) {
       return stored.transpose() * x.segment<3>(3 * p.col[k]);
     } else {
@@ -89,8 +89,8 @@ inline Eigen::Vector3d MembraneUpper(const Model& model, const State& state, con
 inline Eigen::Vector3d BendingTerms(const ScalarCsr& kb, const Eigen::VectorXd& x, int begin, int end) noexcept {
   return SumOfTerms(begin, end, [&](int k) -> Eigen::Vector3d { return kb.value[k] * x.segment<3>(3 * kb.col[k]); });
 }
-inline const Eigen::Matrix3d& MembraneDiagonal(const Model& model, const State& state, int i) noexcept {
-  return state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
+inline Eigen::Matrix3d MembraneDiagonal(const Model& model, const State& state, int i) noexcept {
+  return state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]].topRows<3>();
 }
 inline Eigen::Vector3d MembraneRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
   return MembraneLower(model, state, x, i) + MembraneDiagonal(model, state, i) * x.segment<3>(3 * i) +
@@ -158,8 +158,7 @@ bool BuildPreconditioner(const Model& model, State& state) noexcept;
 // Inverts the diagonal blocks of A into state.precond (block Jacobi).
 bool BuildBlockJacobi(const Model& model, State& state) noexcept;
 // The SSOR factors of the filtered system, packed: state.ssor_precond = ω D̂⁻¹ S,
-// state.ssor_diag = ((2 - ω) / ω) S A_ii S, with D̂ = S A_ii S + (I - S) per vertex, and the
-// membrane blocks scaled by c_m into state.ssor_blocks.
+// state.ssor_diag = ((2 - ω) / ω) S A_ii S, with D̂ = S A_ii S + (I - S) per vertex.
 bool BuildSsor(const Model& model, State& state) noexcept;
 
 // The filtered PCG of Baraff & Witkin with the initial guess of Ascher & Boxerman. Solves for

@@ -103,8 +103,9 @@ struct State {
   Eigen::VectorXd rhs;     // b of A dv = b, N·s                         (3 nv)
   Eigen::VectorXd reaction;  // force each constraint exerts on the cloth, N (3 nv; 0 if free)
   std::vector<Eigen::Matrix<double, 3, 2>> rotation;  // per-triangle rotation R (3x2)  (nt)
-  std::vector<Eigen::Matrix3d> stiffness_blocks;  // membrane R K R' blocks, N/m, upper triangle
-                                                  // (model.pattern.num_stored)
+  // membrane R K R' blocks, N/m, upper triangle, packed (rows 0-2; row 3 stays zero, for the
+  // SSOR sweeps)   (model.pattern.num_stored)
+  std::vector<PackedBlock> stiffness_blocks;
   double membrane_coeff = 0.0;  // h τ_m + h²: scale of the membrane blocks in A
   double bending_coeff = 0.0;   // h τ_b + h²: scale of K_b in A
 
@@ -119,9 +120,7 @@ struct State {
 
   // The SSOR's operands, packed four doubles to a vertex (x, y, z, 0) so that a 3x3 block
   // times a vector is three SIMD multiply-adds on whole registers (SSOR only, else empty):
-  // the membrane blocks scaled by membrane_coeff (as stiffness_blocks), P_i = ω D̂_i⁻¹ S_i and
-  // G_i = ((2 - ω) / ω) S_i A_ii S_i per vertex, and the PCG's vectors
-  std::vector<PackedBlock> ssor_blocks;          // (model.pattern.num_stored)
+  // P_i = ω D̂_i⁻¹ S_i and G_i = ((2 - ω) / ω) S_i A_ii S_i per vertex, and the PCG's vectors
   std::vector<PackedBlock> ssor_precond, ssor_diag;  // (nv)
   std::vector<Packed3> ssor_r, ssor_p, ssor_u, ssor_t;  // (nv)
 
