@@ -1,6 +1,7 @@
 #include "fabric/sim/forces.h"
 
 #include "fabric/sim/membrane.h"
+#include "packed.h"
 #include "parallel.h"
 #include "system.h"
 
@@ -24,17 +25,23 @@ void AddTriangle(const Model& model, State& state, int t, RotationUpdate rotatio
   Eigen::Matrix3d geometric = Eigen::Matrix3d::Zero();
   MembraneForceAndGeometric(e, R, x, model.elasticity, f, tangent == Tangent::kWithGeometric ? &geometric : nullptr);
   for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * e.v[k]) += f.segment<3>(3 * k);
-  // stiffness blocks R K_ab R' (+ the geometric stiffness) into their preallocated slots
-  // the upper triangle only: block (b, a) is the transpose of block (a, b)
+  // stiffness blocks R K_ab R' (+ the geometric stiffness) into their preallocated slots, the
+  // upper triangle only: the block of vertices (v_a, v_b) with v_a > v_b is stored as its
+  // transpose, R K_ba R' (K is symmetric). Packed column by column: column c of R K R' is
+  // (R K) (row c of R)' = (R K)_0 R(c, 0) + (R K)_1 R(c, 1).
+  using internal::V4;
+  const V4 r0 = {R(0, 0), R(1, 0), R(2, 0), 0.0}, r1 = {R(0, 1), R(1, 1), R(2, 1), 0.0};
+  static constexpr V4 kUnit[3] = {{1.0, 0.0, 0.0, 0.0}, {0.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, 0.0}};
   for (int a = 0; a < 3; ++a) {
     for (int b = a; b < 3; ++b) {
-      Eigen::Matrix3d k = R * e.stiffness.block<2, 2>(2 * a, 2 * b) * R.transpose();
-      k.diagonal().array() += geometric(a, b);
-      auto stored = state.stiffness_blocks[e.slot[3 * a + b]].topRows<3>();
-      if (e.v[a] <= e.v[b]) {
-        stored += k;
-      } else {
-        stored += k.transpose();
+      const bool transposed = e.v[a] > e.v[b];
+      const auto k = e.stiffness.block<2, 2>(2 * (transposed ? b : a), 2 * (transposed ? a : b));
+      const V4 rk0 = r0 * k(0, 0) + r1 * k(1, 0), rk1 = r0 * k(0, 1) + r1 * k(1, 1);
+      const double g = geometric(a, b);
+      double* stored = state.stiffness_blocks[e.slot[3 * a + b]].data();
+      for (int c = 0; c < 3; ++c) {
+        const V4 column = rk0 * R(c, 0) + rk1 * R(c, 1) + g * kUnit[c];
+        internal::Store(stored + 4 * c, internal::Load(stored + 4 * c) + column);
       }
     }
   }

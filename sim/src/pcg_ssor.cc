@@ -22,51 +22,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
+#include "packed.h"
 #include "parallel.h"
 #include "system.h"
 
 namespace fabric::sim::internal {
 namespace {
 
-// The sweeps work on the packed copies of State (four doubles a vertex, the fourth zero), as
-// GCC vector registers: a block times a vector is three multiply-adds of whole registers and a
-// bending entry one. Every helper is forced inline: the sweeps are a chain of short products,
-// and a call per product (what the compiler chose for Eigen's 4-vectors) cost more than them.
+// The sweeps work on the packed vectors and blocks of State (packed.h): a block times a vector
+// is three multiply-adds of whole registers, and a bending entry one.
 using Packed = std::vector<Packed3>;
-// (without AVX, GCC warns that a 32-byte vector argument changes the ABI: these functions are
-// all inlined within this file, so there is no ABI to change)
-#pragma GCC diagnostic ignored "-Wpsabi"
-typedef double V4 __attribute__((vector_size(32)));
-#define FABRIC_INLINE [[gnu::always_inline]] inline
 
-FABRIC_INLINE V4 Load(const double* d) noexcept {
-  V4 v;
-  std::memcpy(&v, d, sizeof v);
-  return v;
-}
-FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }
-FABRIC_INLINE void Store(Packed3& x, V4 v) noexcept { std::memcpy(x.data(), &v, sizeof v); }
-FABRIC_INLINE double Sum(V4 v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
-
-inline Packed3 Pack(const Eigen::Vector3d& v) noexcept { return Packed3(v.x(), v.y(), v.z(), 0.0); }
-inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {
-  PackedBlock b;
-  b.topRows<3>() = m;
-  b.row(3).setZero();
-  return b;
-}
-// B x, from B's columns
-FABRIC_INLINE V4 Times(const PackedBlock& b, V4 x) noexcept {
-  const double* c = b.data();
-  return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
-}
-
-// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row, all left of its diagonal (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x,
-// b1·x, b2·x), so each column's products are summed lane by lane and reduced once per row) or
-// all right of it (B x: two interleaved sums, so that an addition need not wait for the one
-// before)
+// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row, all left of its
+// diagonal (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x, b1·x, b2·x), so each
+// column's products are summed lane by lane and reduced once per row) or all right of it (B x:
+// two interleaved sums, so that an addition need not wait for the one before)
 template <bool kLeft>
 FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const Packed& x, int begin, int end) noexcept {
   const BlockPattern& p = model.pattern;

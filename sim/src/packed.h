@@ -1,0 +1,50 @@
+// Four doubles in one register, for the packed layout of State (a vertex as (x, y, z, 0), a
+// 3x3 block as three such columns): GCC's vector extension, one instruction per operation with
+// AVX. Private to sim.
+//
+// Every helper is forced inline: the kernels that use them are chains of short products, and a
+// call per product (what the compiler chose for Eigen's 4-vectors inside the SSOR sweeps) cost
+// more than the products.
+#pragma once
+
+#include <cstring>
+
+#include <Eigen/Core>
+
+#include "fabric/sim/state.h"
+
+// Without AVX, GCC warns that a 32-byte vector argument changes the ABI; these functions are
+// inline and never cross a library boundary, so there is no ABI to change.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#define FABRIC_INLINE [[gnu::always_inline]] inline
+
+namespace fabric::sim::internal {
+
+typedef double V4 __attribute__((vector_size(32)));
+
+FABRIC_INLINE V4 Load(const double* d) noexcept {
+  V4 v;
+  std::memcpy(&v, d, sizeof v);
+  return v;
+}
+FABRIC_INLINE void Store(double* d, V4 v) noexcept { std::memcpy(d, &v, sizeof v); }
+FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }
+FABRIC_INLINE void Store(Packed3& x, V4 v) noexcept { Store(x.data(), v); }
+FABRIC_INLINE double Sum(V4 v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+inline Packed3 Pack(const Eigen::Vector3d& v) noexcept { return Packed3(v.x(), v.y(), v.z(), 0.0); }
+inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {
+  PackedBlock b;
+  b.topRows<3>() = m;
+  b.row(3).setZero();
+  return b;
+}
+
+// B x, from B's columns
+FABRIC_INLINE V4 Times(const PackedBlock& b, V4 x) noexcept {
+  const double* c = b.data();
+  return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
+}
+
+}  // namespace fabric::sim::internal
