@@ -27,16 +27,21 @@ Eigen::Matrix3d GeometricFromStress(const MembraneElement& e, const Eigen::Vecto
   } else if (l1 <= 0.0) {
     return Eigen::Matrix3d::Zero();
   } else {
-    // only l1 > 0 survives: l1 v v' with v its unit eigenvector
-    Eigen::Vector2d v = std::abs(b) > 1e-300 ? Eigen::Vector2d(b, l1 - a) : (a >= c ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
-    v.normalize();
-    stress = l1 * v * v.transpose();
+    // only l1 > 0 survives: l1 v v' / |v|² with v its eigenvector (b, l1 - a), or an axis when
+    // b is too small for |v|² not to underflow (the stress is then diagonal to 1e-150)
+    const Eigen::Vector2d v = std::abs(b) > 1e-150 ? Eigen::Vector2d(b, l1 - a)
+                                                   : (a >= c ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
+    stress = (l1 / v.squaredNorm()) * v * v.transpose();
   }
-  Eigen::Matrix<double, 2, 3> g;
-  g.col(1) = e.dm_inv.row(0).transpose();
-  g.col(2) = e.dm_inv.row(1).transpose();
-  g.col(0) = -(g.col(1) + g.col(2));
-  return e.area * g.transpose() * stress * g;
+  // A g_a' σ⁺ g_b for the shape gradients g_1, g_2 (the rows of Dm⁻¹) and g_0 = -(g_1 + g_2):
+  // three products give the other three entries
+  const Eigen::Vector2d g1 = e.dm_inv.row(0).transpose(), g2 = e.dm_inv.row(1).transpose();
+  const Eigen::Vector2d sg1 = stress * g1, sg2 = stress * g2;
+  const double m11 = g1.dot(sg1), m12 = g1.dot(sg2), m22 = g2.dot(sg2);
+  const double m01 = -(m11 + m12), m02 = -(m12 + m22), m00 = m11 + 2.0 * m12 + m22;
+  Eigen::Matrix3d m;
+  m << m00, m01, m02, m01, m11, m12, m02, m12, m22;
+  return e.area * m;
 }
 
 }  // namespace
@@ -86,9 +91,10 @@ Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
   const Eigen::Vector3d normal = d1.cross(d2);
   const double nn = normal.norm(), l1 = d1.norm();
   if (!(nn > 1e-300) || !(l1 > 1e-300)) return fallback;
-  // an orthonormal basis (a, b) of the deformed triangle's plane
-  const Eigen::Vector3d a = d1 / l1;
-  const Eigen::Vector3d b = (normal / nn).cross(a);
+  // an orthonormal basis (a, b) of the deformed triangle's plane (reciprocals: a division costs
+  // several multiplications, and this runs for every triangle every step)
+  const Eigen::Vector3d a = d1 * (1.0 / l1);
+  const Eigen::Vector3d b = normal.cross(a) * (1.0 / nn);
   // F = [d1 d2] Dm^-1 expressed in (a, b): a 2x2 matrix whose polar rotation is closed form
   Eigen::Matrix2d ds;
   ds << l1, a.dot(d2), 0.0, b.dot(d2);
@@ -98,8 +104,9 @@ Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
   // as much as the rest of the rotation
   const double r = std::sqrt(c * c + s * s);
   if (!(r > 0.0)) return fallback;
+  const double cr = c * (1.0 / r), sr = s * (1.0 / r);
   Eigen::Matrix2d rot;
-  rot << c / r, -s / r, s / r, c / r;
+  rot << cr, -sr, sr, cr;
   Eigen::Matrix<double, 3, 2> basis;
   basis << a, b;
   return basis * rot;

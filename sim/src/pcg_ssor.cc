@@ -301,7 +301,7 @@ bool InvertSpd(const Eigen::Matrix3d& m, Eigen::Matrix3d& inverse) noexcept {
   const double c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
   const double c12 = m(0, 2) * m(0, 1) - m(0, 0) * m(1, 2);
   inverse << c00, c01, c02, c01, c11, c12, c02, c12, minor2;
-  inverse /= det;
+  inverse *= 1.0 / det;
   return inverse.allFinite();
 }
 
