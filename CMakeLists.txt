@@ -9,10 +9,12 @@ option(FABRIC_BUILD_BENCH "Build fabric-bench (needs the tools)" ON)
 option(FABRIC_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(FABRIC_BUILD_CLIENT "Build the haptic client, device link and emulator (client/)" ON)
 option(FABRIC_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
-# The solver's SSOR sweeps are written for 4-wide double registers (AVX): built for the machine
-# that runs it, they are about 1.5x faster than for the x86-64 baseline (docs/performance.md).
-# Turn it off for a binary that must run on another machine.
-option(FABRIC_NATIVE_ARCH "Compile for this machine's instruction set (-march=native)" ON)
+# The instruction set to compile for (-march). The solver's packed kernels (sim/src/packed.h)
+# are written for 4-wide double registers: with AVX (native on this workplace's EPYC, or
+# x86-64-v3 for any x86 CPU since about 2015) the 32² step is about 1.3x faster than the
+# x86-64 baseline build was; built for the baseline itself ("x86-64", no AVX), they are about
+# 1.3x slower than it (docs/performance.md). Empty: the compiler's default.
+set(FABRIC_ARCH "native" CACHE STRING "-march value: native, x86-64-v3, x86-64, or empty for the compiler's default")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,14 +34,15 @@ endif()
 if(FABRIC_WERROR)
   target_compile_options(fabric_warnings INTERFACE -Werror)
 endif()
-if(FABRIC_NATIVE_ARCH)
+if(FABRIC_ARCH)
   include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native FABRIC_HAS_MARCH_NATIVE)
-  if(FABRIC_HAS_MARCH_NATIVE)
-    # without AVX-512: the sweeps use 256-bit registers, and Eigen's 512-bit paths make GCC 12
-    # report false -Wmaybe-uninitialized warnings inside its own intrinsics header
-    add_compile_options(-march=native -mno-avx512f)
+  check_cxx_compiler_flag(-march=${FABRIC_ARCH} FABRIC_ARCH_SUPPORTED)
+  if(NOT FABRIC_ARCH_SUPPORTED)
+    message(FATAL_ERROR "the compiler does not accept -march=${FABRIC_ARCH} (FABRIC_ARCH)")
   endif()
+  # without AVX-512: the kernels use 256-bit registers, and Eigen's 512-bit paths make GCC 12
+  # report false -Wmaybe-uninitialized warnings inside its own intrinsics header
+  add_compile_options(-march=${FABRIC_ARCH} -mno-avx512f)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

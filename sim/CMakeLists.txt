@@ -25,3 +25,8 @@ if(FABRIC_WITH_SUITESPARSE)
   target_include_directories(fabric_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(fabric_sim PRIVATE ${CHOLMOD_LIBRARY})
 endif()
+# packed.h passes 32-byte vectors between inline functions; built without AVX (FABRIC_ARCH
+# x86-64), GCC warns that this would change an ABI that no function of it crosses
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(fabric_sim PRIVATE -Wno-psabi)
+endif()

@@ -4,7 +4,9 @@
 //
 // Every helper is forced inline: the kernels that use them are chains of short products, and a
 // call per product (what the compiler chose for Eigen's 4-vectors inside the SSOR sweeps) cost
-// more than the products.
+// more than the products. (Without AVX, GCC would warn that a 32-byte vector argument changes
+// the ABI: these functions never cross a library boundary, and sim/CMakeLists.txt turns the
+// warning off.)
 #pragma once
 
 #include <cstring>
@@ -12,10 +14,6 @@
 #include <Eigen/Core>
 
 #include "fabric/sim/state.h"
-
-// Without AVX, GCC warns that a 32-byte vector argument changes the ABI; these functions are
-// inline and never cross a library boundary, so there is no ABI to change.
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 #define FABRIC_INLINE [[gnu::always_inline]] inline
 

@@ -15,10 +15,14 @@
 // r' M⁻¹ r: the stopping test is on the preconditioned residual norm, as in the block-Jacobi
 // PCG with its own M (so one tolerance means a somewhat different error under each).
 //
-// "Lower" is in the order the sweeps visit the vertices (Model::split, below): with one thread
-// the index order; with two, the cloth's two halves at once and the rows between them last.
-// Any order gives a valid SSOR (another M), so the two-thread solve agrees with the one-thread
-// one to the tolerance, not bit for bit.
+// "Lower" is in the order the sweeps visit the vertices (Model::split, below): the cloth's two
+// halves at once (on two threads, or a row of each in turn on one) and the rows between them
+// last. Any order gives a valid SSOR; this one is the same for one thread and two, so the two
+// solves differ only in the order of the dot products' partial sums (round-off).
+//
+// The vectors and blocks are packed (State's Packed3 and PackedBlock, four doubles to a row):
+// one step of a sweep is a few multiply-adds of whole AVX registers, with no 3-vector
+// remainder loads.
 
 #include <algorithm>
 #include <cmath>
@@ -188,8 +192,9 @@ struct BackwardStep {
 };
 
 // Runs the steps of one part, or of both parts in one loop, a row of each in turn: a sweep is a
-// recurrence (a row needs the row just before it), bound by its latency, and two independent
-// ones keep the core busy with one while the other waits.
+// recurrence (a row needs the row just before it), and two independent ones let the core work
+// on one while the other waits (on one thread, about 15 % off the PCG at 32², measured
+// against the parts one after the other).
 template <typename Step>
 void RunPart(int n, Step& step) noexcept {
   for (int k = 0; k < n; ++k) step(k);
