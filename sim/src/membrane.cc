@@ -17,16 +17,15 @@ Eigen::Matrix<double, 6, 1> LocalDisplacement(const MembraneElement& e, const Ma
 
 // K_g's scalars A g' σ⁺ g from the co-rotated stress in Voigt form (σ11, σ22, σ12)
 Eigen::Matrix3d GeometricFromStress(const MembraneElement& e, const Eigen::Vector3d& voigt) noexcept {
-  // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form)
+  // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form). With
+  // det >= 0 both eigenvalues have the sign of the trace, and no square root is needed.
   const double a = voigt[0], b = voigt[2], c = voigt[1];
-  const double mean = 0.5 * (a + c), radius = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-  const double l1 = mean + radius, l2 = mean - radius;
   Eigen::Matrix2d stress;
-  if (l2 >= 0.0) {
+  if (a * c - b * b >= 0.0) {
+    if (!(a + c > 0.0)) return Eigen::Matrix3d::Zero();
     stress << a, b, b, c;
-  } else if (l1 <= 0.0) {
-    return Eigen::Matrix3d::Zero();
   } else {
+    const double l1 = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
     // only l1 > 0 survives: l1 v v' / |v|² with v its eigenvector (b, l1 - a), or an axis when
     // b is too small for |v|² not to underflow (the stress is then diagonal to 1e-150)
     const Eigen::Vector2d v = std::abs(b) > 1e-150 ? Eigen::Vector2d(b, l1 - a)
