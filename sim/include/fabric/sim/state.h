@@ -65,7 +65,8 @@ struct VertexContact {
   double ahead_speed = 0.0;
 };
 
-// A 3-vector and a 3x3 matrix padded to four rows, the fourth always zero (the SSOR's layout)
+// A 3-vector and a 3x3 matrix padded to four rows, the fourth always zero: the layout of the
+// membrane blocks and the SSOR's operands (sim/src/packed.h works on them in AVX registers)
 using Packed3 = Eigen::Vector4d;
 using PackedBlock = Eigen::Matrix<double, 4, 3>;
 
