@@ -12,8 +12,8 @@ option(FABRIC_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 # The instruction set to compile for (-march). The solver's packed kernels (sim/src/packed.h)
 # are written for 4-wide double registers: with AVX (native on this workplace's EPYC, or
 # x86-64-v3 for any x86 CPU since about 2015) the 32² step is about 1.3x faster than the
-# x86-64 baseline build was; built for the baseline itself ("x86-64", no AVX), they are about
-# 1.3x slower than it (docs/performance.md). Empty: the compiler's default.
+# x86-64 baseline build was; built for the baseline itself ("x86-64", no AVX), the step is
+# about 1.2-1.7x slower than that build (bench/README.md). Empty: the compiler's default.
 set(FABRIC_ARCH "native" CACHE STRING "-march value: native, x86-64-v3, x86-64, or empty for the compiler's default")
 
 set(CMAKE_CXX_STANDARD 20)

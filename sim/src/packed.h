@@ -1,6 +1,6 @@
 // Four doubles in one register, for the packed layout of State (a vertex as (x, y, z, 0), a
 // 3x3 block as three such columns): GCC's vector extension, one instruction per operation with
-// AVX. Private to sim.
+// AVX (two SSE2 instructions without). Private to sim.
 //
 // Every helper is forced inline: the kernels that use them are chains of short products, and a
 // call per product (what the compiler chose for Eigen's 4-vectors inside the SSOR sweeps) cost
@@ -19,7 +19,31 @@
 
 namespace fabric::sim::internal {
 
+#if defined(__AVX__)
 typedef double V4 __attribute__((vector_size(32)));
+#else
+// Without AVX (FABRIC_ARCH=x86-64): two SSE2 halves. With GCC's own lowering of a 32-byte
+// vector the 32² update took 410 µs against the scalar code's 290; with these halves 290, but
+// the sweeps are still slower than the scalar ones were (32²: PCG 740-940 µs against 570-600).
+typedef double V2 __attribute__((vector_size(16)));
+struct V4 {
+  V2 lo, hi;
+  V4() = default;  // trivial, so that memcpy may fill it; V4 x = {} is zero
+  constexpr V4(double a, double b, double c, double d) : lo{a, b}, hi{c, d} {}
+  constexpr V4(V2 l, V2 h) : lo(l), hi(h) {}
+  FABRIC_INLINE double operator[](int i) const noexcept { return i < 2 ? lo[i] : hi[i - 2]; }
+  FABRIC_INLINE V4& operator+=(V4 o) noexcept { lo += o.lo, hi += o.hi; return *this; }
+  FABRIC_INLINE V4& operator-=(V4 o) noexcept { lo -= o.lo, hi -= o.hi; return *this; }
+};
+FABRIC_INLINE V4 operator+(V4 a, V4 b) noexcept { return V4(a.lo + b.lo, a.hi + b.hi); }
+FABRIC_INLINE V4 operator-(V4 a, V4 b) noexcept { return V4(a.lo - b.lo, a.hi - b.hi); }
+FABRIC_INLINE V4 operator*(V4 a, V4 b) noexcept { return V4(a.lo * b.lo, a.hi * b.hi); }
+FABRIC_INLINE V4 operator*(double s, V4 a) noexcept {
+  const V2 b = {s, s};
+  return V4(b * a.lo, b * a.hi);
+}
+FABRIC_INLINE V4 operator*(V4 a, double s) noexcept { return s * a; }
+#endif
 
 FABRIC_INLINE V4 Load(const double* d) noexcept {
   V4 v;
