@@ -109,9 +109,9 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
 // interleaves the parts' sweeps, whatever solver.threads says). The separator is the index
 // band [a, b) that leaves part 0 = [0, a) and part 1 = [b, nv) about as many vertices, with
 // nothing below a coupled to anything from b on; for a grid numbered row by row it is the two
-// or three rows the bending stencil reaches. A mesh numbered so that no narrow band exists (a separator over an
-// eighth of the vertices), or a tiny one, keeps everything in part 0: correct, at the speed of
-// one sweep chain.
+// or three rows the bending stencil reaches. A mesh numbered so that no narrow band exists (a
+// separator over an eighth of the vertices), or a tiny one, keeps everything in part 0:
+// correct, at the speed of one sweep chain.
 ThreadSplit MakeThreadSplit(const Model& m) {
   const int nv = m.num_vertices;
   ThreadSplit split;

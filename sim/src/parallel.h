@@ -18,6 +18,12 @@ void RunParts(const State& state, Fn&& fn) noexcept {
   state.workers->Run(fn);
 }
 
+// Half `part` (0 or 1) of [0, n): [0, n / 2) or [n / 2, n)
+struct Range {
+  int begin, end;
+};
+inline Range Half(int n, int part) noexcept { return part == 0 ? Range{0, n / 2} : Range{n / 2, n}; }
+
 // Runs fn(begin, end, part) over [0, n), split in two halves when the state has a worker.
 template <typename Fn>
 void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
@@ -25,7 +31,10 @@ void ParallelFor(const State& state, int n, Fn&& fn) noexcept {
     fn(0, n, 0);
     return;
   }
-  auto half = [&](int part) { part == 0 ? fn(0, n / 2, 0) : fn(n / 2, n, 1); };
+  auto half = [&](int part) {
+    const Range r = Half(n, part);
+    fn(r.begin, r.end, part);
+  };
   state.workers->Run(half);
 }
 

@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "packed.h"
 #include "parallel.h"
@@ -245,34 +246,29 @@ double Sweeps(const Model& model, const State& state, BackwardArgs* back, const 
               Packed& u, const Packed* y) noexcept {
   const int n0 = PartSize(model, 0), n1 = PartSize(model, 1);
   double dot = back ? BackwardSeparator(model, state, back->p, back->z, back->beta, back->t) : 0.0;
+  std::optional<BackwardStep<0>> back0;
+  std::optional<BackwardStep<1>> back1;
+  if (back) {
+    back0.emplace(model, state, back->p, back->z, back->beta, back->t);
+    back1.emplace(model, state, back->p, back->z, back->beta, back->t);
+  }
   ForwardStep<0> forward0{model, state, src, t, u, y};
   ForwardStep<1> forward1{model, state, src, t, u, y};
-  if (state.workers) {
-    double part[2] = {0.0, 0.0};
+  if (state.workers) {  // each thread sweeps its part backward, then forward
     RunParts(state, [&](int m) {
-      if (back) {
-        if (m == 0) {
-          BackwardStep<0> step{model, state, back->p, back->z, back->beta, back->t};
-          RunPart(n0, step);
-          part[m] = Sum(step.dot);
-        } else {
-          BackwardStep<1> step{model, state, back->p, back->z, back->beta, back->t};
-          RunPart(n1, step);
-          part[m] = Sum(step.dot);
-        }
+      if (m == 0) {
+        if (back0) RunPart(n0, *back0);
+        RunPart(n0, forward0);
+      } else {
+        if (back1) RunPart(n1, *back1);
+        RunPart(n1, forward1);
       }
-      m == 0 ? RunPart(n0, forward0) : RunPart(n1, forward1);
     });
-    dot += part[0] + part[1];
   } else {
-    if (back) {
-      BackwardStep<0> step0{model, state, back->p, back->z, back->beta, back->t};
-      BackwardStep<1> step1{model, state, back->p, back->z, back->beta, back->t};
-      RunInterleaved(n0, step0, n1, step1);
-      dot += Sum(step0.dot) + Sum(step1.dot);
-    }
+    if (back0) RunInterleaved(n0, *back0, n1, *back1);
     RunInterleaved(n0, forward0, n1, forward1);
   }
+  if (back0) dot += Sum(back0->dot) + Sum(back1->dot);
   dot += Sum(forward0.dot) + Sum(forward1.dot);
   return dot + ForwardSeparator(model, state, src, t, u, y);
 }

@@ -116,14 +116,12 @@ EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
   // halves of the triangles and of the vertices, on two threads when the state has a worker
   EndEnergy part[2];
   internal::RunParts(state, [&](int k) {
-    const int nt = model.num_triangles, nv = model.num_vertices;
-    const int t_begin = k == 0 ? 0 : nt / 2, t_end = k == 0 ? nt / 2 : nt;
-    const int v_begin = k == 0 ? 0 : nv / 2, v_end = k == 0 ? nv / 2 : nv;
+    const internal::Range t = internal::Half(model.num_triangles, k), v = internal::Half(model.num_vertices, k);
     part[k].elastic =
-        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t_begin, t_end) +
-        internal::BendingEnergy(model, state.trial_x, v_begin, v_end);
-    part[k].total = part[k].elastic + internal::KineticEnergy(model, state.trial_v, v_begin, v_end) +
-                    internal::GravitationalEnergy(model, state.trial_x, v_begin, v_end);
+        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t.begin, t.end) +
+        internal::BendingEnergy(model, state.trial_x, v.begin, v.end);
+    part[k].total = part[k].elastic + internal::KineticEnergy(model, state.trial_v, v.begin, v.end) +
+                    internal::GravitationalEnergy(model, state.trial_x, v.begin, v.end);
   });
   return EndEnergy{part[0].elastic + part[1].elastic, part[0].total + part[1].total};
 }

@@ -1,7 +1,8 @@
 // A persistent second thread for the step's data-parallel loops (private to sim). Started once
 // with the State, it waits for work on an atomic counter: it polls for up to one 1 kHz period
 // (so a stepping session keeps it awake, and its core, from step to step) and then sleeps in
-// std::atomic::wait, so an idle session does not burn a core. Run() allocates nothing, takes no lock and returns when both halves are done.
+// std::atomic::wait, so an idle session does not burn a core. Run() allocates nothing, takes
+// no lock and returns when both halves are done.
 #pragma once
 
 #include <atomic>
