@@ -11,6 +11,10 @@
 
 #include <cstring>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 #include <Eigen/Core>
 
 #include "fabric/sim/state.h"
@@ -45,15 +49,38 @@ FABRIC_INLINE V4 operator*(double s, V4 a) noexcept {
 FABRIC_INLINE V4 operator*(V4 a, double s) noexcept { return s * a; }
 #endif
 
+// Loads and stores through a vector type of double's alignment and alias set. (A memcpy is
+// a character access to the compiler: it may alias anything, so after each store the sweeps
+// reloaded every pointer and index they held, from the stack.)
+#if defined(__AVX__)
+typedef double V4Unaligned __attribute__((vector_size(32), aligned(8)));
+FABRIC_INLINE V4 Load(const double* d) noexcept { return *reinterpret_cast<const V4Unaligned*>(d); }
+FABRIC_INLINE void Store(double* d, V4 v) noexcept { *reinterpret_cast<V4Unaligned*>(d) = v; }
+#else
+typedef double V2Unaligned __attribute__((vector_size(16), aligned(8)));
 FABRIC_INLINE V4 Load(const double* d) noexcept {
-  V4 v;
-  std::memcpy(&v, d, sizeof v);
-  return v;
+  return V4(*reinterpret_cast<const V2Unaligned*>(d), *reinterpret_cast<const V2Unaligned*>(d + 2));
 }
-FABRIC_INLINE void Store(double* d, V4 v) noexcept { std::memcpy(d, &v, sizeof v); }
+FABRIC_INLINE void Store(double* d, V4 v) noexcept {
+  *reinterpret_cast<V2Unaligned*>(d) = v.lo;
+  *reinterpret_cast<V2Unaligned*>(d + 2) = v.hi;
+}
+#endif
 FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }
 FABRIC_INLINE void Store(Packed3& x, V4 v) noexcept { Store(x.data(), v); }
 FABRIC_INLINE double Sum(V4 v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+// (Σ a, Σ b, Σ c, 0): the lane sums of three registers at once (with AVX two horizontal adds,
+// two lane swaps and an add, where three Sum() calls and a gather took about 20 instructions)
+FABRIC_INLINE V4 Sums(V4 a, V4 b, V4 c) noexcept {
+#if defined(__AVX__)
+  const __m256d ab = _mm256_hadd_pd(a, b), cc = _mm256_hadd_pd(c, c);  // (a01, b01, a23, b23), (c01, c01, c23, c23)
+  const __m256d sum = _mm256_add_pd(_mm256_permute2f128_pd(ab, cc, 0x20), _mm256_permute2f128_pd(ab, cc, 0x31));
+  return _mm256_blend_pd(sum, _mm256_setzero_pd(), 0x8);
+#else
+  return V4{Sum(a), Sum(b), Sum(c), 0.0};
+#endif
+}
 
 inline Packed3 Pack(const Eigen::Vector3d& v) noexcept { return Packed3(v.x(), v.y(), v.z(), 0.0); }
 inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {

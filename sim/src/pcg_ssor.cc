@@ -56,7 +56,7 @@ FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const Pac
       c1 += Load(b + 4) * xj;
       c2 += Load(b + 8) * xj;
     }
-    return V4{Sum(c0), Sum(c1), Sum(c2), 0.0};
+    return Sums(c0, c1, c2);
   } else {
     V4 even = {}, odd = {};
     int k = begin;
