@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "packed.h"
+
 namespace fabric::sim {
 namespace {
 
@@ -17,21 +19,20 @@ Eigen::Matrix<double, 6, 1> LocalDisplacement(const MembraneElement& e, const Ma
 
 // K_g's scalars A g' σ⁺ g from the co-rotated stress in Voigt form (σ11, σ22, σ12)
 Eigen::Matrix3d GeometricFromStress(const MembraneElement& e, const Eigen::Vector3d& voigt) noexcept {
-  // tensile part of the 2x2 stress: clamp its eigenvalues at zero (closed form). With
-  // det >= 0 both eigenvalues have the sign of the trace, and no square root is needed.
+  // tensile part of the 2x2 stress, its eigenvalues λ1 >= λ2 clamped at zero: σ⁺ = σ when
+  // λ2 >= 0, 0 when λ1 <= 0, and λ1 times the projector onto λ1's eigenvector, λ1 (σ - λ2 I) /
+  // (λ1 - λ2), when they differ in sign. All three are s (σ - q I) with p = max(λ1, 0),
+  // q = min(λ2, 0) and s = p / (p - q) (0 for a zero stress): one formula of min, max and a
+  // division, with no branch. (The sign pattern changes from triangle to triangle, and
+  // mispredicted branches cost more than the square root and the division that the case of
+  // equal signs does not need.)
   const double a = voigt[0], b = voigt[2], c = voigt[1];
+  const double mean = 0.5 * (a + c), half_gap = 0.5 * (a - c);
+  const double d = std::sqrt(half_gap * half_gap + b * b);
+  const double p = internal::MaxOf(mean + d, 0.0), q = internal::MinOf(mean - d, 0.0);
+  const double s = p / internal::MaxOf(p - q, 1e-300);
   Eigen::Matrix2d stress;
-  if (a * c - b * b >= 0.0) {
-    if (!(a + c > 0.0)) return Eigen::Matrix3d::Zero();
-    stress << a, b, b, c;
-  } else {
-    const double l1 = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-    // only l1 > 0 survives: l1 v v' / |v|² with v its eigenvector (b, l1 - a), or an axis when
-    // b is too small for |v|² not to underflow (the stress is then diagonal to 1e-150)
-    const Eigen::Vector2d v = std::abs(b) > 1e-150 ? Eigen::Vector2d(b, l1 - a)
-                                                   : (a >= c ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
-    stress = (l1 / v.squaredNorm()) * v * v.transpose();
-  }
+  stress << s * (a - q), s * b, s * b, s * (c - q);
   // A g_a' σ⁺ g_b for the shape gradients g_1, g_2 (the rows of Dm⁻¹) and g_0 = -(g_1 + g_2):
   // three products give the other three entries
   const Eigen::Vector2d g1 = e.dm_inv.row(0).transpose(), g2 = e.dm_inv.row(1).transpose();
@@ -88,27 +89,28 @@ Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
                         const Matrix32d& fallback) noexcept {
   const Eigen::Vector3d d1 = x1 - x0, d2 = x2 - x0;
   const Eigen::Vector3d normal = d1.cross(d2);
-  const double nn = normal.norm(), l1 = d1.norm();
-  if (!(nn > 1e-300) || !(l1 > 1e-300)) return fallback;
-  // an orthonormal basis (a, b) of the deformed triangle's plane (reciprocals: a division costs
-  // several multiplications, and this runs for every triangle every step)
-  const Eigen::Vector3d a = d1 * (1.0 / l1);
-  const Eigen::Vector3d b = normal.cross(a) * (1.0 / nn);
-  // F = [d1 d2] Dm^-1 expressed in (a, b): a 2x2 matrix whose polar rotation is closed form
+  const double l1_squared = d1.squaredNorm(), nn = normal.norm();
+  if (!(nn > 1e-300) || !(l1_squared > 0.0)) return fallback;
+  // In the orthonormal basis a = d1 / l1, b = (n x d1) / (|n| l1) of the deformed triangle's
+  // plane, [d1 d2] = [a b] D with D = [[l1, d1.d2 / l1], [0, |n| / l1]], so F = [a b] D Dm^-1.
+  // The polar rotation of the 2x2 matrix D Dm^-1 is closed form and does not change when the
+  // matrix is scaled: it is taken from l1 D Dm^-1, which needs no division, and every length
+  // is divided out at the end by one reciprocal (this runs for every triangle every step; a
+  // division or a square root costs several multiplications).
   Eigen::Matrix2d ds;
-  ds << l1, a.dot(d2), 0.0, b.dot(d2);
+  ds << l1_squared, d1.dot(d2), 0.0, nn;
   const Eigen::Matrix2d f = ds * e.dm_inv;
   const double c = f(0, 0) + f(1, 1), s = f(1, 0) - f(0, 1);
-  // sqrt, not hypot: both are of the order of the stretch, and hypot's overflow care costs
-  // as much as the rest of the rotation
-  const double r = std::sqrt(c * c + s * s);
-  if (!(r > 0.0)) return fallback;
-  const double cr = c * (1.0 / r), sr = s * (1.0 / r);
-  Eigen::Matrix2d rot;
-  rot << cr, -sr, sr, cr;
-  Eigen::Matrix<double, 3, 2> basis;
-  basis << a, b;
-  return basis * rot;
+  const double r_squared = c * c + s * s;
+  if (!(r_squared > 0.0)) return fallback;
+  // R = [a b] [[c, -s], [s, c]] / r = [|n| d1, n x d1] [[c, -s], [s, c]] / (l1 |n| r)
+  const double scale = 1.0 / std::sqrt(l1_squared * (nn * nn) * r_squared);
+  if (!std::isfinite(scale)) return fallback;
+  const Eigen::Vector3d w0 = nn * d1, w1 = normal.cross(d1);
+  Matrix32d rotation;
+  rotation.col(0) = (c * scale) * w0 + (s * scale) * w1;
+  rotation.col(1) = (c * scale) * w1 - (s * scale) * w0;
+  return rotation;
 }
 
 double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept {

@@ -11,7 +11,9 @@
 
 #include <cstring>
 
-#if defined(__AVX__)
+#include <algorithm>
+
+#if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
@@ -79,6 +81,23 @@ FABRIC_INLINE V4 Sums(V4 a, V4 b, V4 c) noexcept {
   return _mm256_blend_pd(sum, _mm256_setzero_pd(), 0x8);
 #else
   return V4{Sum(a), Sum(b), Sum(c), 0.0};
+#endif
+}
+
+// max and min of two doubles without a branch (std::max compiles to one, std::fmax to a call);
+// where an argument is NaN they return b
+FABRIC_INLINE double MaxOf(double a, double b) noexcept {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+  return a > b ? a : b;
+#endif
+}
+FABRIC_INLINE double MinOf(double a, double b) noexcept {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+  return a < b ? a : b;
 #endif
 }
 

@@ -123,6 +123,51 @@ TEST(GeometricStiffness, VanishesUnderCompressionAndStaysPositiveSemidefinite) {
   }
 }
 
+// K_g = A g_a' σ⁺ g_b with σ⁺ the co-rotated stress with its negative eigenvalues set to zero:
+// against an eigendecomposition, for stresses with both eigenvalues positive, both negative and
+// one of each (GeometricFromStress takes the three cases from one branch-free formula)
+TEST(GeometricStiffness, ClampsTheStressEigenvaluesAtZero) {
+  const Eigen::Matrix3d c = testing::ClothMaterial().ElasticityTensor();
+  const auto tri = MakeMembraneElement({0, 0, 0}, {0.01, 0, 0}, {0.004, 0.008, 0}, Eigen::Vector3d::UnitX(), c);
+  ASSERT_TRUE(tri.ok());
+  Matrix32d r;
+  r << 1, 0, 0, 1, 0, 0;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> strain(-0.05, 0.05);
+  int positive = 0, negative = 0, mixed = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // an in-plane deformation gradient F = I + G, so that the co-rotated stretch is R' F
+    Eigen::Matrix2d f = Eigen::Matrix2d::Identity();
+    f(0, 0) += strain(rng), f(1, 1) += strain(rng), f(0, 1) += strain(rng), f(1, 0) = f(0, 1);
+    Vector9d x = Vector9d::Zero();
+    x.segment<2>(3) = f * tri->p1;
+    x.segment<2>(6) = f * tri->p2;
+    const Eigen::Matrix3d g = MembraneGeometricStiffness(*tri, r, x, c);
+    // the reference, from the stress of the same strain
+    const Eigen::Vector3d voigt = c * Eigen::Vector3d(f(0, 0) - 1.0, f(1, 1) - 1.0, 2.0 * f(0, 1));
+    Eigen::Matrix2d stress;
+    stress << voigt[0], voigt[2], voigt[2], voigt[1];
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(stress);
+    const Eigen::Vector2d lambda = eig.eigenvalues();
+    positive += lambda.minCoeff() > 0.0;
+    negative += lambda.maxCoeff() < 0.0;
+    mixed += lambda.minCoeff() < 0.0 && lambda.maxCoeff() > 0.0;
+    const Eigen::Matrix2d tensile =
+        eig.eigenvectors() * lambda.cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
+    const Eigen::Vector2d g1 = tri->dm_inv.row(0).transpose(), g2 = tri->dm_inv.row(1).transpose();
+    const Eigen::Vector2d grad[3] = {-(g1 + g2), g1, g2};
+    Eigen::Matrix3d expected;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) expected(a, b) = tri->area * grad[a].dot(tensile * grad[b]);
+    }
+    EXPECT_LT((g - expected).norm(), 1e-10 * (expected.norm() + stress.norm() * tri->area * g1.squaredNorm()))
+        << "stress eigenvalues " << lambda.transpose();
+  }
+  EXPECT_GT(positive, 0);
+  EXPECT_GT(negative, 0);
+  EXPECT_GT(mixed, 0);
+}
+
 TEST(SystemMatrix, IsSymmetricPositiveDefinite) {
   auto spec = testing::GridScene(0.04, 0.03, 5, 4, testing::ClothMaterial(true));
   spec.material.damping = {0.01, 0.02};
