@@ -105,6 +105,45 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   return out;
 }
 
+// ThreadSplit::earlier and later from the parts: a row's lower part holds the columns below it,
+// its upper part those above; part 0 runs ascending, part 1 descending, the separator last
+void MakeSweepSlots(const Model& m, ThreadSplit& split) {
+  const int nv = m.num_vertices;
+  const bool bending = !m.bending.row_start.empty();
+  split.earlier.assign(nv, SweepSlots{});
+  split.later.assign(nv, SweepSlots{});
+  for (int i = 0; i < nv; ++i) {
+    const int m_begin = m.pattern.row_start[i], m_diag = m.pattern.diag[i], m_end = m.pattern.row_start[i + 1];
+    const int b_begin = bending ? m.bending.row_start[i] : 0, b_end = bending ? m.bending.row_start[i + 1] : 0;
+    const int b_lower = bending ? m.bending.lower_end[i] : 0, b_upper = bending ? m.bending.upper_begin[i] : 0;
+    SweepSlots lower, upper;
+    lower.transposed_begin = m_begin, lower.transposed_end = m_diag;
+    lower.bending_begin[0] = b_begin, lower.bending_end[0] = b_lower;
+    upper.plain_begin = m_diag + 1, upper.plain_end = m_end;
+    upper.bending_begin[0] = b_upper, upper.bending_end[0] = b_end;
+    if (i < split.part0_end) {
+      split.earlier[i] = lower, split.later[i] = upper;
+    } else if (i >= split.part1_begin) {
+      split.earlier[i] = upper, split.later[i] = lower;
+    } else {
+      // a separator row: its columns in part 1 (from part1_begin on) were visited before it,
+      // the separator rows above it come after it
+      const int b = split.part1_begin;
+      auto first_far = [b](const std::vector<int>& col, int begin, int end) {
+        return static_cast<int>(std::lower_bound(col.begin() + begin, col.begin() + end, b) - col.begin());
+      };
+      const int m_far = first_far(m.pattern.col, m_diag + 1, m_end);
+      const int b_far = bending ? first_far(m.bending.col, b_upper, b_end) : 0;
+      SweepSlots before = lower, after;
+      before.plain_begin = m_far, before.plain_end = m_end;
+      before.bending_begin[1] = b_far, before.bending_end[1] = b_end;
+      after.plain_begin = m_diag + 1, after.plain_end = m_far;
+      after.bending_begin[0] = b_upper, after.bending_end[0] = b_far;
+      split.earlier[i] = before, split.later[i] = after;
+    }
+  }
+}
+
 // The split of the vertices and triangles (two threads run its parts at once; one thread
 // interleaves the parts' sweeps, whatever solver.threads says). The separator is the index
 // band [a, b) that leaves part 0 = [0, a) and part 1 = [b, nv) about as many vertices, with
@@ -119,7 +158,10 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   for (int t = 0; t < m.num_triangles; ++t) split.triangles.push_back(t);
   split.triangles_part0_end = split.triangles_part1_end = m.num_triangles;
   split.blocks_part0_end = m.pattern.num_stored;
-  if (nv < 16) return split;
+  if (nv < 16) {
+    MakeSweepSlots(m, split);
+    return split;
+  }
 
   // reach[a]: one past the largest column any row below a couples to
   std::vector<int> reach(nv + 1, 0);
@@ -135,15 +177,8 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   if (8 * (b - a) <= nv && b < nv) {
     split.part0_end = a;
     split.part1_begin = b;
-    for (int i = a; i < b; ++i) {
-      auto first_far = [b](const std::vector<int>& col, int begin, int end) {
-        return static_cast<int>(std::lower_bound(col.begin() + begin, col.begin() + end, b) - col.begin());
-      };
-      split.separator_membrane_far.push_back(first_far(m.pattern.col, m.pattern.row_start[i], m.pattern.row_start[i + 1]));
-      split.separator_bending_far.push_back(
-          m.bending.row_start.empty() ? 0 : first_far(m.bending.col, m.bending.row_start[i], m.bending.row_start[i + 1]));
-    }
   }
+  MakeSweepSlots(m, split);
 
   split.vertex_half = nv / 2;
   std::vector<int> part0, part1, straddling;

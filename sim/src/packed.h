@@ -22,6 +22,8 @@
 #include "fabric/sim/state.h"
 
 #define FABRIC_INLINE [[gnu::always_inline]] inline
+// the same for a lambda, written after its parameter list
+#define FABRIC_INLINE_LAMBDA __attribute__((always_inline))
 
 namespace fabric::sim::internal {
 

@@ -39,120 +39,100 @@ namespace {
 // is three multiply-adds of whole registers, and a bending entry one.
 using Packed = std::vector<Packed3>;
 
-// Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row, all left of its
-// diagonal (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x, b1·x, b2·x), so each
-// column's products are summed lane by lane and reduced once per row) or all right of it (B x:
-// two interleaved sums, so that an addition need not wait for the one before)
-template <bool kLeft>
-FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const Packed& x, int begin, int end) noexcept {
-  const BlockPattern& p = model.pattern;
-  const PackedBlock* blocks = state.stiffness_blocks.data();
-  if constexpr (kLeft) {
-    V4 c0 = {}, c1 = {}, c2 = {};
-    for (int k = begin; k < end; ++k) {
-      const double* b = blocks[p.block[k]].data();
-      const V4 xj = Load(x[p.col[k]]);
-      c0 += Load(b) * xj;
-      c1 += Load(b + 4) * xj;
-      c2 += Load(b + 8) * xj;
-    }
-    return Sums(c0, c1, c2);
-  } else {
-    V4 even = {}, odd = {};
-    int k = begin;
-    for (; k + 1 < end; k += 2) {
-      even += Times(blocks[p.block[k]], Load(x[p.col[k]]));
-      odd += Times(blocks[p.block[k + 1]], Load(x[p.col[k + 1]]));
-    }
-    if (k < end) even += Times(blocks[p.block[k]], Load(x[p.col[k]]));
-    return even + odd;
-  }
+// What a sweep row reads, as raw pointers and values: the compiler keeps them in registers or
+// one load away. (Reached through Model and State, they were reloaded for every row, and with
+// two interleaved rows the sweep spent as many instructions on that as on its products.)
+struct SweepView {
+  const SweepSlots* earlier;  // Model::split
+  const SweepSlots* later;
+  const int* membrane_col;
+  const int* membrane_block;
+  const PackedBlock* blocks;  // State::stiffness_blocks
+  const int* bending_col;
+  const double* bending_value;
+  const PackedBlock* precond;  // P_i
+  const PackedBlock* g;        // G_i
+  double membrane_coeff, bending_coeff;
+};
+
+SweepView ViewOf(const Model& model, const State& state) noexcept {
+  const bool bending = model.components.bending;
+  return SweepView{model.split.earlier.data(),
+                   model.split.later.data(),
+                   model.pattern.col.data(),
+                   model.pattern.block.data(),
+                   state.stiffness_blocks.data(),
+                   bending ? model.bending.col.data() : nullptr,
+                   bending ? model.bending.value.data() : nullptr,
+                   state.ssor_precond.data(),
+                   state.ssor_diag.data(),
+                   state.membrane_coeff,
+                   state.bending_coeff};
 }
 
-// Σ_k K_b(i, k) x_k over the bending slots [begin, end) of a row
-FABRIC_INLINE V4 BendingSlots(const ScalarCsr& kb, const Packed& x, int begin, int end) noexcept {
-  V4 even = {}, odd = {};
-  int k = begin;
-  for (; k + 1 < end; k += 2) {
-    even += kb.value[k] * Load(x[kb.col[k]]);
-    odd += kb.value[k + 1] * Load(x[kb.col[k + 1]]);
+// c_m Σ K_ij x_j + c_b Σ K_b,ij x_j over a row's slots r. The blocks left of the diagonal are
+// stored transposed, Bᵀ x = (b0·x, b1·x, b2·x): their products are summed lane by lane and
+// reduced once per row.
+template <bool kBending>
+FABRIC_INLINE V4 SlotSum(const SweepView& s, const SweepSlots& r, const Packed3* x) noexcept {
+  V4 c0 = {}, c1 = {}, c2 = {};
+  for (int k = r.transposed_begin; k < r.transposed_end; ++k) {
+    const double* b = s.blocks[s.membrane_block[k]].data();
+    const V4 xj = Load(x[s.membrane_col[k]]);
+    c0 += Load(b) * xj;
+    c1 += Load(b + 4) * xj;
+    c2 += Load(b + 8) * xj;
   }
-  if (k < end) even += kb.value[k] * Load(x[kb.col[k]]);
-  return even + odd;
-}
-
-// c_m Σ K_ij x_j + c_b Σ K_b,ij x_j over the membrane slots [mb, me) and the bending slots
-// [bb, be) of a row, all left of its diagonal (kLower) or all right of it
-template <bool kLower>
-FABRIC_INLINE V4 OffDiagonalSlots(const Model& model, const State& state, const Packed& x, int mb, int me, int bb,
-                                  int be) noexcept {
-  V4 sum = state.membrane_coeff * MembraneSlots<kLower>(model, state, x, mb, me);
-  if (model.components.bending) sum += state.bending_coeff * BendingSlots(model.bending, x, bb, be);
+  V4 membrane = Sums(c0, c1, c2);
+  for (int k = r.plain_begin; k < r.plain_end; ++k) {
+    membrane += Times(s.blocks[s.membrane_block[k]], Load(x[s.membrane_col[k]]));
+  }
+  V4 sum = s.membrane_coeff * membrane;
+  if constexpr (kBending) {
+    V4 bending = {};
+    for (int h = 0; h < 2; ++h) {
+      for (int k = r.bending_begin[h]; k < r.bending_end[h]; ++k) {
+        bending += s.bending_value[k] * Load(x[s.bending_col[k]]);
+      }
+    }
+    sum += s.bending_coeff * bending;
+  }
   return sum;
 }
 
-// Σ_{j<i} A_ij x_j (lower) or Σ_{j>i} A_ij x_j (upper), without the mass (diagonal only)
-template <bool kLower>
-FABRIC_INLINE V4 OffDiagonalRow(const Model& model, const State& state, const Packed& x, int i) noexcept {
-  const BlockPattern& p = model.pattern;
-  const ScalarCsr& kb = model.bending;
-  const bool bending = model.components.bending;
-  if constexpr (kLower) {
-    return OffDiagonalSlots<true>(model, state, x, p.row_start[i], p.diag[i], bending ? kb.row_start[i] : 0,
-                                  bending ? kb.lower_end[i] : 0);
-  } else {
-    return OffDiagonalSlots<false>(model, state, x, p.diag[i] + 1, p.row_start[i + 1], bending ? kb.upper_begin[i] : 0,
-                                   bending ? kb.row_start[i + 1] : 0);
-  }
+// The vectors of one call of the sweeps (see Sweeps)
+struct SweepVectors {
+  Packed3* p;
+  const Packed3* z;
+  double beta;
+  Packed3* t;
+  const Packed3* src;
+  Packed3* u;
+  const Packed3* y;
+};
+
+// One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j) with w = src - G t in an
+// iteration (w = src otherwise); in an iteration it adds y_i ∘ u_i to dot, lane by lane
+template <bool kBending, bool kIteration>
+FABRIC_INLINE void ForwardRow(const SweepView& s, const SweepVectors& v, V4& dot, int i) noexcept {
+  V4 w = Load(v.src[i]);
+  if constexpr (kIteration) w -= Times(s.g[i], Load(v.t[i]));
+  const V4 ui = Times(s.precond[i], w - SlotSum<kBending>(s, s.earlier[i], v.u));
+  Store(v.u[i], ui);
+  if constexpr (kIteration) dot += Load(v.y[i]) * ui;
 }
 
-// A separator row's upper part splits at part 1's first column: the slots before it (the
-// separator rows above, visited later) and from it on (part 1, visited earlier)
-inline V4 SeparatorUpperNear(const Model& model, const State& state, const Packed& x, int i) noexcept {
-  const ThreadSplit& s = model.split;
-  const int r = i - s.part0_end;
-  const bool bending = model.components.bending;
-  return OffDiagonalSlots<false>(model, state, x, model.pattern.diag[i] + 1, s.separator_membrane_far[r],
-                                 bending ? model.bending.upper_begin[i] : 0, bending ? s.separator_bending_far[r] : 0);
-}
-inline V4 SeparatorUpperFar(const Model& model, const State& state, const Packed& x, int i) noexcept {
-  const ThreadSplit& s = model.split;
-  const int r = i - s.part0_end;
-  const bool bending = model.components.bending;
-  return OffDiagonalSlots<false>(model, state, x, s.separator_membrane_far[r], model.pattern.row_start[i + 1],
-                                 bending ? s.separator_bending_far[r] : 0, bending ? model.bending.row_start[i + 1] : 0);
-}
-
-// The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
-// descending (at once: on two threads, or interleaved on one), then the separator ascending;
-// the backward sweep in the reverse order. A row's "earlier" terms are those of the vertices
-// visited before it: for part 0 its lower part, for part 1 its upper part (part 1 runs
-// backwards), for a separator row all of part 0 and part 1 and the separator rows below it.
-
-// One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j); adds y_i ∘ u_i to dot
-// lane by lane (y null: nothing)
-template <typename Earlier>
-FABRIC_INLINE void ForwardRow(const State& state, const Packed& src, const Packed* t, Packed& u, const Packed* y,
-                              V4& dot, int i, Earlier&& earlier) noexcept {
-  V4 w = Load(src[i]);
-  if (t) w -= Times(state.ssor_diag[i], Load((*t)[i]));
-  const V4 ui = Times(state.ssor_precond[i], w - earlier(i));
-  Store(u[i], ui);
-  if (y) dot += Load((*y)[i]) * ui;
-}
-
-// t = E⁻ᵀ p, one row: first p_i = z_i + β p_i when a direction update is pending (z null: none),
+// t = E⁻ᵀ p, one row: first p_i = z_i + β p_i when a direction update is pending (kUpdate),
 // then t_i = P_i (p_i - Σ_later A_ij t_j); adds p_i ∘ t_i to dot
-template <typename Later>
-FABRIC_INLINE void BackwardRow(const State& state, Packed& p, const Packed* z, double beta, Packed& t, V4& dot, int i,
-                               Later&& later) noexcept {
-  V4 pi = Load(p[i]);
-  if (z) {
-    pi = Load((*z)[i]) + beta * pi;
-    Store(p[i], pi);
+template <bool kBending, bool kUpdate>
+FABRIC_INLINE void BackwardRow(const SweepView& s, const SweepVectors& v, V4& dot, int i) noexcept {
+  V4 pi = Load(v.p[i]);
+  if constexpr (kUpdate) {
+    pi = Load(v.z[i]) + v.beta * pi;
+    Store(v.p[i], pi);
   }
-  const V4 ti = Times(state.ssor_precond[i], pi - later(i));
-  Store(t[i], ti);
+  const V4 ti = Times(s.precond[i], pi - SlotSum<kBending>(s, s.later[i], v.t));
+  Store(v.t[i], ti);
   dot += pi * ti;
 }
 
@@ -160,122 +140,81 @@ int PartSize(const Model& model, int part) noexcept {
   return part == 0 ? model.split.part0_end : model.num_vertices - model.split.part1_begin;
 }
 
-// The k-th row a part visits in the forward sweep (part 0 ascending, part 1 descending), with
-// the lower part of A (kPart 0) or its upper part (kPart 1) as the rows visited before it
-template <int kPart>
-struct ForwardStep {
-  const Model& model;
-  const State& state;
-  const Packed& src;
-  const Packed* t;
-  Packed& u;
-  const Packed* y;
-  V4 dot = {};
-  FABRIC_INLINE void operator()(int k) noexcept {
-    const int i = kPart == 0 ? k : model.num_vertices - 1 - k;
-    ForwardRow(state, src, t, u, y, dot, i, [&](int r) { return OffDiagonalRow<kPart == 0>(model, state, u, r); });
-  }
-};
-// The same for the backward sweep (part 0 descending, part 1 ascending)
-template <int kPart>
-struct BackwardStep {
-  const Model& model;
-  const State& state;
-  Packed& p;
-  const Packed* z;
-  double beta;
-  Packed& t;
-  V4 dot = {};
-  FABRIC_INLINE void operator()(int k) noexcept {
-    const int i = kPart == 0 ? model.split.part0_end - 1 - k : model.split.part1_begin + k;
-    BackwardRow(state, p, z, beta, t, dot, i, [&](int r) { return OffDiagonalRow<kPart == 1>(model, state, t, r); });
-  }
-};
-
-// Runs the steps of one part, or of both parts in one loop, a row of each in turn: a sweep is a
+// Runs the rows of one part, or of both parts in one loop, a row of each in turn: a sweep is a
 // recurrence (a row needs the row just before it), and two independent ones let the core work
 // on one while the other waits (on one thread, about 15 % off the PCG at 32², measured
 // against the parts one after the other).
-template <typename Step>
-void RunPart(int n, Step& step) noexcept {
-  for (int k = 0; k < n; ++k) step(k);
+template <typename Row>
+FABRIC_INLINE void RunPart(int n, V4& dot, Row&& row) noexcept {
+  for (int k = 0; k < n; ++k) row(k, dot);
 }
-template <typename Step0, typename Step1>
-void RunInterleaved(int n0, Step0& step0, int n1, Step1& step1) noexcept {
+template <typename Row0, typename Row1>
+FABRIC_INLINE void RunInterleaved(int n0, V4& dot0, Row0&& row0, int n1, V4& dot1, Row1&& row1) noexcept {
   const int both = std::min(n0, n1);
   for (int k = 0; k < both; ++k) {
-    step0(k);
-    step1(k);
+    row0(k, dot0);
+    row1(k, dot1);
   }
-  for (int k = both; k < n0; ++k) step0(k);
-  for (int k = both; k < n1; ++k) step1(k);
+  for (int k = both; k < n0; ++k) row0(k, dot0);
+  for (int k = both; k < n1; ++k) row1(k, dot1);
 }
 
-// The separator's rows, after (forward) or before (backward) both parts, on one thread
-double ForwardSeparator(const Model& model, const State& state, const Packed& src, const Packed* t, Packed& u,
-                        const Packed* y) noexcept {
-  const ThreadSplit& s = model.split;
+// The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
+// descending (at once: on two threads, or interleaved on one), then the separator ascending;
+// the backward sweep in the reverse order. u = E⁻¹ w over the whole cloth; in an iteration
+// (kIteration) the backward sweep t = E⁻ᵀ p runs first, part by part, and the call returns
+// p·t + y·u. kUpdate: p = z + β p row by row inside the backward sweep.
+template <bool kBending, bool kIteration, bool kUpdate>
+double SweepsOf(const Model& model, const State& state, const SweepVectors& v) noexcept {
+  const SweepView s = ViewOf(model, state);
+  const ThreadSplit& split = model.split;
+  const int nv = model.num_vertices, n0 = PartSize(model, 0), n1 = PartSize(model, 1);
+  auto back0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, split.part0_end - 1 - k); };
+  auto back1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, split.part1_begin + k); };
+  auto forward0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration>(s, v, dot, k); };
+  auto forward1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration>(s, v, dot, nv - 1 - k); };
   V4 dot = {};
-  for (int i = s.part0_end; i < s.part1_begin; ++i) {
-    ForwardRow(state, src, t, u, y, dot, i, [&](int r) {
-      return OffDiagonalRow<true>(model, state, u, r) + SeparatorUpperFar(model, state, u, r);
-    });
+  if constexpr (kIteration) {
+    for (int i = split.part1_begin - 1; i >= split.part0_end; --i) BackwardRow<kBending, kUpdate>(s, v, dot, i);
   }
-  return Sum(dot);
-}
-double BackwardSeparator(const Model& model, const State& state, Packed& p, const Packed* z, double beta,
-                         Packed& t) noexcept {
-  const ThreadSplit& s = model.split;
-  V4 dot = {};
-  for (int i = s.part1_begin - 1; i >= s.part0_end; --i) {
-    BackwardRow(state, p, z, beta, t, dot, i, [&](int r) { return SeparatorUpperNear(model, state, t, r); });
-  }
-  return Sum(dot);
-}
-
-// u = E⁻¹ w with w = src - G t (or w = src when t is null) over both parts, then the
-// separator; returns Σ y_i·u_i (y null: 0). With `back` (p, z, β, t), the backward sweep
-// t = E⁻ᵀ p of the same iteration runs first, part by part, and its p·t is added.
-struct BackwardArgs {
-  Packed& p;
-  const Packed* z;
-  double beta;
-  Packed& t;
-};
-double Sweeps(const Model& model, const State& state, BackwardArgs* back, const Packed& src, const Packed* t,
-              Packed& u, const Packed* y) noexcept {
-  const int n0 = PartSize(model, 0), n1 = PartSize(model, 1);
-  double dot = back ? BackwardSeparator(model, state, back->p, back->z, back->beta, back->t) : 0.0;
-  std::optional<BackwardStep<0>> back0;
-  std::optional<BackwardStep<1>> back1;
-  if (back) {
-    back0.emplace(model, state, back->p, back->z, back->beta, back->t);
-    back1.emplace(model, state, back->p, back->z, back->beta, back->t);
-  }
-  ForwardStep<0> forward0{model, state, src, t, u, y};
-  ForwardStep<1> forward1{model, state, src, t, u, y};
+  V4 part_dot[2] = {{}, {}};
   if (state.workers) {  // each thread sweeps its part backward, then forward
     RunParts(state, [&](int m) {
       if (m == 0) {
-        if (back0) RunPart(n0, *back0);
-        RunPart(n0, forward0);
+        if constexpr (kIteration) RunPart(n0, part_dot[0], back0);
+        RunPart(n0, part_dot[0], forward0);
       } else {
-        if (back1) RunPart(n1, *back1);
-        RunPart(n1, forward1);
+        if constexpr (kIteration) RunPart(n1, part_dot[1], back1);
+        RunPart(n1, part_dot[1], forward1);
       }
     });
   } else {
-    if (back0) RunInterleaved(n0, *back0, n1, *back1);
-    RunInterleaved(n0, forward0, n1, forward1);
+    if constexpr (kIteration) RunInterleaved(n0, part_dot[0], back0, n1, part_dot[1], back1);
+    RunInterleaved(n0, part_dot[0], forward0, n1, part_dot[1], forward1);
   }
-  if (back0) dot += Sum(back0->dot) + Sum(back1->dot);
-  dot += Sum(forward0.dot) + Sum(forward1.dot);
-  return dot + ForwardSeparator(model, state, src, t, u, y);
+  for (int i = split.part0_end; i < split.part1_begin; ++i) ForwardRow<kBending, kIteration>(s, v, dot, i);
+  return Sum(part_dot[0]) + Sum(part_dot[1]) + Sum(dot);
+}
+
+// One iteration's sweeps: with p̃ = z̃ + β p̃ first when z is given, t = E⁻ᵀ p̃ and
+// u = E⁻¹ (p̃ - G t); returns p̃'t + p̃'u
+double IterationSweeps(const Model& model, const State& state, Packed& p, const Packed* z, double beta, Packed& t,
+                       Packed& u) noexcept {
+  const SweepVectors v{p.data(), z ? z->data() : nullptr, beta, t.data(), p.data(), u.data(), p.data()};
+  if (model.components.bending) {
+    return z ? SweepsOf<true, true, true>(model, state, v) : SweepsOf<true, true, false>(model, state, v);
+  }
+  return z ? SweepsOf<false, true, true>(model, state, v) : SweepsOf<false, true, false>(model, state, v);
 }
 
 // u = E⁻¹ src over the whole cloth
 void ForwardSweep(const Model& model, const State& state, const Packed& src, Packed& u) noexcept {
-  Sweeps(model, state, nullptr, src, nullptr, u, nullptr);
+  const SweepVectors v{nullptr, nullptr, 0.0, nullptr, src.data(), u.data(), nullptr};
+  if (model.components.bending) {
+    SweepsOf<true, false, false>(model, state, v);
+  } else {
+    SweepsOf<false, false, false>(model, state, v);
+  }
 }
 
 // x' G x
@@ -384,8 +323,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   while (delta > stop && k < max_iterations) {
     // p̃ = z̃ + β p̃ (from the second iteration on, row by row inside the backward sweep), and
     // q̃ = Ã p̃ = t + u,  t = E⁻ᵀ p̃,  u = E⁻¹ (p̃ - G t);  p̃'q̃ = p̃'t + p̃'u
-    BackwardArgs back{p, k > 0 ? &u : nullptr, beta, t};
-    const double pq = Sweeps(model, state, &back, p, &t, u, &p);
+    const double pq = IterationSweeps(model, state, p, k > 0 ? &u : nullptr, beta, t, u);
     if (!(pq > 0.0)) return EndedAt(stats, k, delta, stop, true);  // loss of positive definiteness (or NaN)
     const double alpha = delta / pq;
     // dv += α t;  r̃ -= α q̃;  z̃ = G r̃ (into u, read row by row first);  δ = r̃' z̃

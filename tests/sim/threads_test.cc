@@ -101,8 +101,8 @@ TEST(Threads, OneThreadSweepsInTheTwoThreadOrder) {
   EXPECT_LT(one.split.part0_end, one.num_vertices);  // split, though one thread runs it
   EXPECT_EQ(one.split.part0_end, two.split.part0_end);
   EXPECT_EQ(one.split.part1_begin, two.split.part1_begin);
-  EXPECT_EQ(one.split.separator_membrane_far, two.split.separator_membrane_far);
-  EXPECT_EQ(one.split.separator_bending_far, two.split.separator_bending_far);
+  EXPECT_TRUE(one.split.earlier == two.split.earlier);
+  EXPECT_TRUE(one.split.later == two.split.later);
   EXPECT_EQ(one.split.triangles, two.split.triangles);
 }
 

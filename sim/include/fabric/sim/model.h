@@ -51,6 +51,16 @@ struct ScalarCsr {
   std::vector<int> lower_end, upper_begin;  // (n)
 };
 
+// The slots one row of an SSOR sweep sums over: the membrane slots whose blocks are stored
+// transposed (left of the diagonal), those stored as they are (right of it), and up to two
+// ranges of bending slots. Empty ranges have begin == end.
+struct SweepSlots {
+  int transposed_begin = 0, transposed_end = 0;
+  int plain_begin = 0, plain_end = 0;
+  int bending_begin[2] = {0, 0}, bending_end[2] = {0, 0};
+  bool operator==(const SweepSlots&) const = default;
+};
+
 // How a step splits its work over two threads (solver.threads == 2); one thread sweeps the
 // SSOR in the same order. A mesh without a narrow separator (or a tiny one) has everything in
 // part 0 and the other ranges empty.
@@ -61,8 +71,10 @@ struct ThreadSplit {
   // threads, or interleaved row by row on one), and then the separator (a few grid rows).
   int part0_end = 0;
   int part1_begin = 0;
-  // per separator row: its first membrane slot and bending slot with a column in part 1
-  std::vector<int> separator_membrane_far, separator_bending_far;
+  // Per vertex, the slots of the rows the forward sweep visits before it (`earlier`: for part 0
+  // its lower part, for part 1 its upper part, for a separator row its lower part and its
+  // columns in part 1) and those it visits after it (`later`, what the backward sweep sums).
+  std::vector<SweepSlots> earlier, later;
   // The force loop: the triangles with every vertex below vertex_half (part 0), those with
   // every vertex at or above it (part 1), then those that straddle it (after both, on one
   // thread). Part 0 and part 1 write disjoint force rows and stiffness blocks.
