@@ -9,10 +9,6 @@
 // warning off.)
 #pragma once
 
-#include <cstring>
-
-#include <algorithm>
-
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif

@@ -47,7 +47,8 @@ void ExpectSameRun(PreconditionerType preconditioner, double position_tolerance)
 }
 
 // stated tolerances: 1e-7 m/s in velocity and 1e-9 of the cloth size in position (round-off;
-// measured with -march=native: block Jacobi 1.2e-12 m, SSOR 1.2e-15 m)
+// measured with -march=native: block Jacobi 2.3e-11 m, SSOR 1.3e-15 m; the block-Jacobi figure
+// moves with any change of round-off in the step: it was 1.2e-12 m at 1513df0)
 TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithBlockJacobi) {
   ExpectSameRun(PreconditionerType::kBlockJacobi, 1e-9);
 }
