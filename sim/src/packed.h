@@ -32,7 +32,7 @@ typedef double V4 __attribute__((vector_size(32)));
 typedef double V2 __attribute__((vector_size(16)));
 struct V4 {
   V2 lo, hi;
-  V4() = default;  // trivial, so that memcpy may fill it; V4 x = {} is zero
+  V4() = default;  // trivial; V4 x = {} is zero
   constexpr V4(double a, double b, double c, double d) : lo{a, b}, hi{c, d} {}
   constexpr V4(V2 l, V2 h) : lo(l), hi(h) {}
   FABRIC_INLINE double operator[](int i) const noexcept { return i < 2 ? lo[i] : hi[i - 2]; }
