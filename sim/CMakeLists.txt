@@ -7,6 +7,7 @@ add_library(fabric_sim
   src/forces.cc
   src/material.cc
   src/membrane.cc
+  src/membrane_lanes.cc
   src/mesh.cc
   src/model.cc
   src/scene.cc

@@ -3,23 +3,23 @@
 #include <algorithm>
 
 #include "fabric/sim/membrane.h"
+#include "membrane_lanes.h"
 
 namespace fabric::sim::internal {
 namespace {
 
-Vector9d Gather(const MembraneElement& e, const Eigen::VectorXd& x) {
-  Vector9d g;
-  for (int k = 0; k < 3; ++k) g.segment<3>(3 * k) = x.segment<3>(3 * e.v[k]);
-  return g;
+// The membrane energy of triangle t at x with rotation R, by the kernel of the batched loops
+double TriangleEnergy(const Model& model, int t, const Matrix32d& R, const Eigen::VectorXd& x) {
+  const MembraneElement& e = model.elements[t];
+  const CornerLanes c = OneCorners(x.segment<3>(3 * e.v[0]), x.segment<3>(3 * e.v[1]), x.segment<3>(3 * e.v[2]));
+  return Energies(OneElement(e), OneRotation(R), c, model.elasticity)[0];
 }
 
-// MembraneEnergy (membrane.h) without its zero rows: the local displacement of vertex 0 is
-// zero, so ½ u' K u involves the 4 x 4 block of vertices 1 and 2 only
-inline double LeanMembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) {
-  Eigen::Vector4d w;
-  w.head<2>() = R.transpose() * (x.segment<3>(3) - x.segment<3>(0)) - e.p1;
-  w.tail<2>() = R.transpose() * (x.segment<3>(6) - x.segment<3>(0)) - e.p2;
-  return 0.5 * w.dot(e.stiffness.block<4, 4>(2, 2) * w);
+// the energies of lanes [0, count)
+double SumOfLanes(V4 e, int count) {
+  double sum = 0.0;
+  for (int lane = 0; lane < count; ++lane) sum += e[lane];
+  return sum;
 }
 
 // The energy guard's budget, as a fraction of m |g| L (m the cloth's mass, |g| at least 1 m/s²,
@@ -84,9 +84,9 @@ double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, in
 double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation,
                           const Eigen::VectorXd& x) noexcept {
   double e = 0.0;
-  for (int t = 0; t < model.num_triangles; ++t) {
-    const MembraneElement& el = model.elements[t];
-    e += LeanMembraneEnergy(el, rotation[t], Gather(el, x));
+  for (const TriangleLanes& b : model.split.lanes) {
+    const V4 lanes = Energies(LoadElements(b), GatherRotations(b, rotation), GatherCorners(b, x.data()), model.elasticity);
+    e += SumOfLanes(lanes, b.count);
   }
   return e;
 }
@@ -95,12 +95,17 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept {
   double e = 0.0;
-  for (int t = begin; t < end; ++t) {
-    const MembraneElement& el = model.elements[t];
-    const Vector9d xt = Gather(el, x);
-    // exactly as ComputeForces(kRecompute) computes it, so that the next step can reuse it
-    rotation[t] = PolarRotation(el, xt.segment<3>(0), xt.segment<3>(3), xt.segment<3>(6), fallback[t]);
-    e += LeanMembraneEnergy(el, rotation[t], xt);
+  for (int k = begin; k < end; ++k) {
+    const TriangleLanes& b = model.split.lanes[k];
+    const ElementLanes el = LoadElements(b);
+    const CornerLanes c = GatherCorners(b, x.data());
+    // exactly as ComputeForces(kRecompute) computes them, so that the next step can reuse them
+    const PolarLanes p = Polar(el, c);
+    for (int lane = 0; lane < b.count; ++lane) {
+      const int t = b.t[lane];
+      rotation[t] = HasRotation(p, lane) ? Lane(p.r, lane) : fallback[t];
+    }
+    e += SumOfLanes(Energies(el, GatherRotations(b, rotation), c, model.elasticity), b.count);
   }
   return e;
 }
@@ -116,11 +121,10 @@ double RefreshAroundContacts(const Model& model, State& state) noexcept {
       if (state.triangle_stamp[t] == stamp) continue;
       state.triangle_stamp[t] = stamp;
       const MembraneElement& el = model.elements[t];
-      const Vector9d xt = Gather(el, x);
-      delta -= LeanMembraneEnergy(el, state.rotation[t], Gather(el, g));
-      state.rotation[t] =
-          PolarRotation(el, xt.segment<3>(0), xt.segment<3>(3), xt.segment<3>(6), state.rotation[t]);
-      delta += LeanMembraneEnergy(el, state.rotation[t], xt);
+      delta -= TriangleEnergy(model, t, state.rotation[t], g);
+      state.rotation[t] = PolarRotation(el, x.segment<3>(3 * el.v[0]), x.segment<3>(3 * el.v[1]),
+                                        x.segment<3>(3 * el.v[2]), state.rotation[t]);
+      delta += TriangleEnergy(model, t, state.rotation[t], x);
     }
   }
   if (model.components.bending) {

@@ -28,9 +28,9 @@ double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, in
 // Membrane energy at x with the given rotations (one per triangle).
 double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation,
                           const Eigen::VectorXd& x) noexcept;
-// Membrane energy of the triangles [begin, end) at x with the polar rotations of x, which it
-// stores in `rotation`; `fallback` is the rotation of a collapsed triangle, as in ComputeForces
-// (state.rotation).
+// Membrane energy of the triangle batches [begin, end) of model.split.lanes at x with the polar
+// rotations of x, which it stores in `rotation`; `fallback` is the rotation of a collapsed
+// triangle, as in ComputeForces (state.rotation).
 double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept;

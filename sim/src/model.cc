@@ -144,6 +144,34 @@ void MakeSweepSlots(const Model& m, ThreadSplit& split) {
   }
 }
 
+// The triangles split.triangles[begin, end) four at a time, appended to split.lanes
+void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end) {
+  for (int first = begin; first < end; first += 4) {
+    TriangleLanes b;
+    b.count = std::min(4, end - first);
+    for (int lane = 0; lane < 4; ++lane) {
+      const int t = split.triangles[first + (lane < b.count ? lane : 0)];
+      const MembraneElement& e = m.elements[t];
+      b.t[lane] = t;
+      for (int k = 0; k < 3; ++k) b.v[k][lane] = e.v[k];
+      b.g1x[lane] = e.dm_inv(0, 0), b.g1y[lane] = e.dm_inv(0, 1);
+      b.g2x[lane] = e.dm_inv(1, 0), b.g2y[lane] = e.dm_inv(1, 1);
+      b.p1x[lane] = e.p1.x(), b.p1y[lane] = e.p1.y(), b.p2x[lane] = e.p2.x(), b.p2y[lane] = e.p2.y();
+      b.area[lane] = e.area;
+    }
+    split.lanes.push_back(b);
+  }
+}
+
+void MakeLanes(const Model& m, ThreadSplit& split) {
+  split.lanes.clear();
+  AppendLanes(m, split, 0, split.triangles_part0_end);
+  split.lanes_part0_end = static_cast<int>(split.lanes.size());
+  AppendLanes(m, split, split.triangles_part0_end, split.triangles_part1_end);
+  split.lanes_part1_end = static_cast<int>(split.lanes.size());
+  AppendLanes(m, split, split.triangles_part1_end, m.num_triangles);
+}
+
 // The split of the vertices and triangles (two threads run its parts at once; one thread
 // interleaves the parts' sweeps, whatever solver.threads says). The separator is the index
 // band [a, b) that leaves part 0 = [0, a) and part 1 = [b, nv) about as many vertices, with
@@ -160,6 +188,7 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   split.blocks_part0_end = m.pattern.num_stored;
   if (nv < 16) {
     MakeSweepSlots(m, split);
+    MakeLanes(m, split);
     return split;
   }
 
@@ -193,6 +222,7 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   split.triangles_part0_end = static_cast<int>(part0.size());
   split.triangles_part1_end = static_cast<int>(part0.size() + part1.size());
   split.blocks_part0_end = m.pattern.block[m.pattern.diag[split.vertex_half]];
+  MakeLanes(m, split);
   return split;
 }
 

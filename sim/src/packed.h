@@ -47,6 +47,21 @@ FABRIC_INLINE V4 operator*(double s, V4 a) noexcept {
   return V4(b * a.lo, b * a.hi);
 }
 FABRIC_INLINE V4 operator*(V4 a, double s) noexcept { return s * a; }
+FABRIC_INLINE V4 operator/(V4 a, V4 b) noexcept { return V4(a.lo / b.lo, a.hi / b.hi); }
+#endif
+
+FABRIC_INLINE V4 Splat(double s) noexcept { return V4{s, s, s, s}; }
+
+// lane by lane square root, max and min (where a lane of an argument is NaN, max and min
+// return b's)
+#if defined(__AVX__)
+FABRIC_INLINE V4 Sqrt(V4 a) noexcept { return _mm256_sqrt_pd(a); }
+FABRIC_INLINE V4 Max(V4 a, V4 b) noexcept { return _mm256_max_pd(a, b); }
+FABRIC_INLINE V4 Min(V4 a, V4 b) noexcept { return _mm256_min_pd(a, b); }
+#else
+FABRIC_INLINE V4 Sqrt(V4 a) noexcept { return V4(_mm_sqrt_pd(a.lo), _mm_sqrt_pd(a.hi)); }
+FABRIC_INLINE V4 Max(V4 a, V4 b) noexcept { return V4(_mm_max_pd(a.lo, b.lo), _mm_max_pd(a.hi, b.hi)); }
+FABRIC_INLINE V4 Min(V4 a, V4 b) noexcept { return V4(_mm_min_pd(a.lo, b.lo), _mm_min_pd(a.hi, b.hi)); }
 #endif
 
 // Loads and stores through a vector type of double's alignment and alias set. (A memcpy is
@@ -79,23 +94,6 @@ FABRIC_INLINE V4 Sums(V4 a, V4 b, V4 c) noexcept {
   return _mm256_blend_pd(sum, _mm256_setzero_pd(), 0x8);
 #else
   return V4{Sum(a), Sum(b), Sum(c), 0.0};
-#endif
-}
-
-// max and min of two doubles without a branch (std::max compiles to one, std::fmax to a call);
-// where an argument is NaN they return b
-FABRIC_INLINE double MaxOf(double a, double b) noexcept {
-#if defined(__SSE2__)
-  return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b)));
-#else
-  return a > b ? a : b;
-#endif
-}
-FABRIC_INLINE double MinOf(double a, double b) noexcept {
-#if defined(__SSE2__)
-  return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(a), _mm_set_sd(b)));
-#else
-  return a < b ? a : b;
 #endif
 }
 

@@ -113,10 +113,11 @@ struct EndEnergy {
 
 // Energy at the trial end, with the polar rotations there (stored in state.trial_rotation).
 EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
-  // halves of the triangles and of the vertices, on two threads when the state has a worker
+  // halves of the triangle batches and of the vertices, on two threads when the state has a worker
   EndEnergy part[2];
   internal::RunParts(state, [&](int k) {
-    const internal::Range t = internal::Half(model.num_triangles, k), v = internal::Half(model.num_vertices, k);
+    const int batches = static_cast<int>(model.split.lanes.size());
+    const internal::Range t = internal::Half(batches, k), v = internal::Half(model.num_vertices, k);
     part[k].elastic =
         internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t.begin, t.end) +
         internal::BendingEnergy(model, state.trial_x, v.begin, v.end);

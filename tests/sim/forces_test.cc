@@ -2,6 +2,7 @@
 
 #include "fabric/sim/membrane.h"
 
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -26,6 +27,39 @@ Eigen::MatrixXd AssembledStiffness(const Model& m, const State& s) {
     k.col(j) = col;
   }
   return k;
+}
+
+// ComputeForces runs the membrane four triangles at a time (Model::split.lanes): its forces,
+// rotations and blocks are those of the triangles one by one (membrane.h's 6x6 stiffness),
+// on a mesh whose batches include ones with unused lanes
+TEST(ComputeForces, FourTrianglesAtATimeGiveThePerTriangleResults) {
+  auto spec = testing::GridScene(0.04, 0.04, 4, 4, testing::ClothMaterial(false));
+  spec.gravity.setZero();
+  const Model m = testing::CompileOrDie(spec);
+  ASSERT_TRUE(std::any_of(m.split.lanes.begin(), m.split.lanes.end(), [](const TriangleLanes& b) { return b.count < 4; }));
+  State s = MakeState(m);
+  std::mt19937 rng(12);
+  std::normal_distribution<double> n(0.0, 1e-3);
+  for (int i = 0; i < s.x.size(); ++i) s.x[i] += n(rng);
+  ComputeForces(m, s, RotationUpdate::kRecompute, Tangent::kCorotational);
+  const int dofs = 3 * m.num_vertices;
+  Eigen::VectorXd force = Eigen::VectorXd::Zero(dofs);
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(dofs, dofs);
+  for (int t = 0; t < m.num_triangles; ++t) {
+    const MembraneElement& e = m.elements[t];
+    Vector9d x;
+    for (int c = 0; c < 3; ++c) x.segment<3>(3 * c) = s.x.segment<3>(3 * e.v[c]);
+    const Matrix32d r = PolarRotation(e, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), Matrix32d::Zero());
+    EXPECT_LT((r - s.rotation[t]).norm(), 1e-15) << "triangle " << t;
+    const Vector9d f = MembraneForce(e, r, x);
+    const Matrix9d h = MembraneHessian(e, r);
+    for (int a = 0; a < 3; ++a) {
+      force.segment<3>(3 * e.v[a]) += f.segment<3>(3 * a);
+      for (int b = 0; b < 3; ++b) k.block<3, 3>(3 * e.v[a], 3 * e.v[b]) += h.block<3, 3>(3 * a, 3 * b);
+    }
+  }
+  EXPECT_LT((s.force - force).norm(), 1e-12 * force.norm());
+  EXPECT_LT((AssembledStiffness(m, s) - k).norm(), 1e-12 * k.norm());
 }
 
 class AssembledJacobian : public ::testing::TestWithParam<bool> {};

@@ -61,6 +61,19 @@ struct SweepSlots {
   bool operator==(const SweepSlots&) const = default;
 };
 
+// Four triangles of the force loop, one per lane of the solver's 4-wide registers, with the
+// element data their kernels read laid out lane by lane. A batch of fewer than four triangles
+// repeats its first one in the unused lanes, whose results are dropped.
+struct TriangleLanes {
+  int count = 0;                          // lanes in use
+  std::array<int, 4> t{};                 // the triangle of each lane
+  std::array<std::array<int, 4>, 3> v{};  // v[k]: corner k's vertex, lane by lane
+  // the rows g1, g2 of D_m⁻¹, the rest corners p1, p2 and the rest area, lane by lane
+  alignas(32) double g1x[4], g1y[4], g2x[4], g2y[4];
+  alignas(32) double p1x[4], p1y[4], p2x[4], p2y[4];
+  alignas(32) double area[4];
+};
+
 // How a step splits its work over two threads (solver.threads == 2); one thread sweeps the
 // SSOR in the same order. A mesh without a narrow separator (or a tiny one) has everything in
 // part 0 and the other ranges empty.
@@ -82,6 +95,11 @@ struct ThreadSplit {
   std::vector<int> triangles;  // (nt) in that order
   int triangles_part0_end = 0;
   int triangles_part1_end = 0;
+  // the same triangles four at a time, each range of the three cut into its own batches:
+  // part 0's batches [0, lanes_part0_end), part 1's up to lanes_part1_end, then the straddling
+  std::vector<TriangleLanes> lanes;
+  int lanes_part0_end = 0;
+  int lanes_part1_end = 0;
   // the first stored block of row vertex_half: the blocks below it are part 0's to clear
   int blocks_part0_end = 0;
 };
