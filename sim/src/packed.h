@@ -81,6 +81,14 @@ FABRIC_INLINE void Store(double* d, V4 v) noexcept {
   *reinterpret_cast<V2Unaligned*>(d + 2) = v.hi;
 }
 #endif
+// a 3-vector of an Eigen vector as (x, y, z, 0), with no read past its third double
+FABRIC_INLINE V4 Load3(const double* d) noexcept {
+#if defined(__AVX__)
+  return _mm256_maskload_pd(d, _mm256_setr_epi64x(-1, -1, -1, 0));
+#else
+  return V4(*reinterpret_cast<const V2Unaligned*>(d), _mm_load_sd(d + 2));
+#endif
+}
 FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }
 FABRIC_INLINE void Store(Packed3& x, V4 v) noexcept { Store(x.data(), v); }
 FABRIC_INLINE double Sum(V4 v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
@@ -107,6 +115,11 @@ inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {
 
 // B x, from B's columns
 FABRIC_INLINE V4 Times(const PackedBlock& b, V4 x) noexcept {
+  const double* c = b.data();
+  return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
+}
+// the same with x's three coordinates read from memory
+FABRIC_INLINE V4 Times(const PackedBlock& b, const double* x) noexcept {
   const double* c = b.data();
   return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
 }

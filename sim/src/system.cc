@@ -20,7 +20,7 @@ void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& 
                        int begin, int end) noexcept {
   const ScalarCsr& k = model.bending;
   for (int i = begin; i < end; ++i) {
-    y.segment<3>(3 * i) += scale * BendingTerms(k, x, k.row_start[i], k.row_start[i + 1]);
+    y.segment<3>(3 * i) += scale * BendingRow(k, x, i);
   }
 }
 
@@ -36,7 +36,7 @@ void AddVelocityTerms(const Model& model, State& state) noexcept {
       state.rhs.segment<3>(3 * i) -= state.membrane_coeff * km;
       state.force.segment<3>(3 * i) -= tau_m * km;
       if (!bending) continue;
-      const Eigen::Vector3d kbv = BendingTerms(kb, v, kb.row_start[i], kb.row_start[i + 1]);
+      const Eigen::Vector3d kbv = BendingRow(kb, v, i);
       state.rhs.segment<3>(3 * i) -= state.bending_coeff * kbv;
       state.force.segment<3>(3 * i) -= tau_b * kbv;
     }

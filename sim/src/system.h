@@ -9,6 +9,7 @@
 
 #include "fabric/sim/model.h"
 #include "fabric/sim/state.h"
+#include "packed.h"
 
 namespace fabric::sim::internal {
 
@@ -46,55 +47,62 @@ inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d
   return x;
 }
 
-// Σ term(k) for k in [begin, end) into two interleaved sums: a row's products are short, and
-// one running sum makes every addition wait for the one before (the loops were bound by that
-// latency, not by memory)
-template <typename Term>
-inline Eigen::Vector3d SumOfTerms(int begin, int end, Term&& term) noexcept {
-  Eigen::Vector3d even = Eigen::Vector3d::Zero(), odd = Eigen::Vector3d::Zero();
-  int k = begin;
-  for (; k + 1 < end; k += 2) {
-    even += term(k);
-    odd += term(k + 1);
-  }
-  if (k < end) even += term(k);
-  return even + odd;
-}
+// The row products below run on packed registers (packed.h): a 3-vector of an Eigen vector is
+// loaded as (x, y, z, 0), a block times it is three multiply-adds, and the result is unpacked
+// once per row.
 
 // Σ_k K(slot k) x_col(k) over the membrane slots [begin, end) of a row, all left of its diagonal
-// (kLeft: their blocks are stored transposed) or all right of it
+// (kLeft: their blocks are stored transposed, Bᵀ x = (b0·x, b1·x, b2·x), summed lane by lane
+// and reduced once) or all right of it
 template <bool kLeft>
-inline Eigen::Vector3d MembraneSlots(const Model& model, const State& state, const Eigen::VectorXd& x, int begin,
-                                     int end) noexcept {
+FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const double* x, int begin, int end) noexcept {
   const BlockPattern& p = model.pattern;
-  return SumOfTerms(begin, end, [&](int k) -> Eigen::Vector3d {
-    const auto stored = state.stiffness_blocks[p.block[k]].topRows<3>();
-    if constexpr (kLeft) {
-      return stored.transpose() * x.segment<3>(3 * p.col[k]);
-    } else {
-      return stored * x.segment<3>(3 * p.col[k]);
+  const PackedBlock* blocks = state.stiffness_blocks.data();
+  if constexpr (kLeft) {
+    V4 c0 = {}, c1 = {}, c2 = {};
+    for (int k = begin; k < end; ++k) {
+      const double* b = blocks[p.block[k]].data();
+      const V4 xj = Load3(x + 3 * p.col[k]);
+      c0 += Load(b) * xj;
+      c1 += Load(b + 4) * xj;
+      c2 += Load(b + 8) * xj;
     }
-  });
+    return Sums(c0, c1, c2);
+  } else {
+    V4 sum = {};
+    for (int k = begin; k < end; ++k) sum += Times(blocks[p.block[k]], x + 3 * p.col[k]);
+    return sum;
+  }
 }
 
-// Row i of the membrane stiffness: its strictly lower part (stored transposed), its diagonal
-// block, its strictly upper part, and all of it, applied to x
-inline Eigen::Vector3d MembraneLower(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  return MembraneSlots<true>(model, state, x, model.pattern.row_start[i], model.pattern.diag[i]);
-}
-inline Eigen::Vector3d MembraneUpper(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  return MembraneSlots<false>(model, state, x, model.pattern.diag[i] + 1, model.pattern.row_start[i + 1]);
-}
 // Σ_k K_b(i, k) x_k over the slots [begin, end) of the bending matrix's row
-inline Eigen::Vector3d BendingTerms(const ScalarCsr& kb, const Eigen::VectorXd& x, int begin, int end) noexcept {
-  return SumOfTerms(begin, end, [&](int k) -> Eigen::Vector3d { return kb.value[k] * x.segment<3>(3 * kb.col[k]); });
+FABRIC_INLINE V4 BendingSlots(const ScalarCsr& kb, const double* x, int begin, int end) noexcept {
+  V4 sum = {};
+  for (int k = begin; k < end; ++k) sum += kb.value[k] * Load3(x + 3 * kb.col[k]);
+  return sum;
+}
+
+// Row i of the membrane stiffness (its lower part, stored transposed, its diagonal block and its
+// upper part) and row i of the bending matrix, applied to x
+FABRIC_INLINE V4 MembraneRowPacked(const Model& model, const State& state, const double* x, int i) noexcept {
+  const BlockPattern& p = model.pattern;
+  return MembraneSlots<true>(model, state, x, p.row_start[i], p.diag[i]) +
+         Times(state.stiffness_blocks[p.block[p.diag[i]]], x + 3 * i) +
+         MembraneSlots<false>(model, state, x, p.diag[i] + 1, p.row_start[i + 1]);
+}
+FABRIC_INLINE V4 BendingRowPacked(const ScalarCsr& kb, const double* x, int i) noexcept {
+  return BendingSlots(kb, x, kb.row_start[i], kb.row_start[i + 1]);
+}
+FABRIC_INLINE Eigen::Vector3d Unpack(V4 v) noexcept { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+inline Eigen::Vector3d MembraneRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
+  return Unpack(MembraneRowPacked(model, state, x.data(), i));
+}
+inline Eigen::Vector3d BendingRow(const ScalarCsr& kb, const Eigen::VectorXd& x, int i) noexcept {
+  return Unpack(BendingRowPacked(kb, x.data(), i));
 }
 inline Eigen::Matrix3d MembraneDiagonal(const Model& model, const State& state, int i) noexcept {
   return state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]].topRows<3>();
-}
-inline Eigen::Vector3d MembraneRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  return MembraneLower(model, state, x, i) + MembraneDiagonal(model, state, i) * x.segment<3>(3 * i) +
-         MembraneUpper(model, state, x, i);
 }
 
 // S of one vertex as a matrix
@@ -112,13 +120,10 @@ inline Eigen::Matrix3d FilterMatrix(const State& state, int i) noexcept {
 
 // (A x)_i for one vertex row
 inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const Eigen::VectorXd& x, int i) noexcept {
-  const Eigen::Vector3d membrane = MembraneRow(model, state, x, i);
-  Eigen::Vector3d y = model.mass[i] * x.segment<3>(3 * i) + state.membrane_coeff * membrane;
-  if (model.components.bending) {
-    const ScalarCsr& kb = model.bending;
-    y += state.bending_coeff * BendingTerms(kb, x, kb.row_start[i], kb.row_start[i + 1]);
-  }
-  return y;
+  const double* xd = x.data();
+  V4 y = model.mass[i] * Load3(xd + 3 * i) + state.membrane_coeff * MembraneRowPacked(model, state, xd, i);
+  if (model.components.bending) y += state.bending_coeff * BendingRowPacked(model.bending, xd, i);
+  return Unpack(y);
 }
 
 // q = (I - S) z, the prescribed velocity change, and b' = S (b - A q), the residual of a zero
