@@ -245,6 +245,35 @@ bool InvertSpd(const Eigen::Matrix3d& m, Eigen::Matrix3d& inverse) noexcept {
   return inverse.allFinite();
 }
 
+// P_i = ω A_ii⁻¹ and G_i = ((2 - ω) / ω) A_ii of a free vertex (S = I, most of them), with
+// A_ii = c_m K_ii + diagonal_add I, straight from the packed block into the packed results: the
+// inverse by cofactors, false (and zeros) unless A_ii is positive definite (InvertSpd's test)
+bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double omega, double g_scale,
+                  PackedBlock& precond, PackedBlock& g) noexcept {
+  const double* d = k.data();  // column c, row r at d[4 c + r]; K_ii is symmetric
+  const double m00 = cm * d[0] + diagonal_add, m11 = cm * d[5] + diagonal_add, m22 = cm * d[10] + diagonal_add;
+  const double m01 = cm * d[4], m02 = cm * d[8], m12 = cm * d[9];
+  const double c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11;
+  const double det = m00 * c00 + m01 * c01 + m02 * c02, minor2 = m00 * m11 - m01 * m01;
+  if (!(m00 > 0.0) || !(minor2 > 0.0) || !(det > 0.0) || !std::isfinite(det)) {
+    precond.setZero();
+    g.setZero();
+    return false;
+  }
+  const double c11 = m00 * m22 - m02 * m02, c12 = m02 * m01 - m00 * m12;
+  const double w = omega / det;
+  const V4 p0 = {w * c00, w * c01, w * c02, 0.0}, p1 = {w * c01, w * c11, w * c12, 0.0},
+           p2 = {w * c02, w * c12, w * minor2, 0.0};
+  double* pd = precond.data();
+  Store(pd, p0), Store(pd + 4, p1), Store(pd + 8, p2);
+  double* gd = g.data();
+  Store(gd, V4{g_scale * m00, g_scale * m01, g_scale * m02, 0.0});
+  Store(gd + 4, V4{g_scale * m01, g_scale * m11, g_scale * m12, 0.0});
+  Store(gd + 8, V4{g_scale * m02, g_scale * m12, g_scale * m22, 0.0});
+  // an overflowed entry makes the sum infinite or NaN
+  return std::isfinite(Sum(p0 + p1 + p2));
+}
+
 }  // namespace
 
 bool BuildSsor(const Model& model, State& state) noexcept {
@@ -253,21 +282,27 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   bool ok[2] = {true, true};
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
     for (int i = begin; i < end; ++i) {
+      const double diagonal_add = model.mass[i] + (model.components.bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
+      if (state.filter[i] == FilterKind::kFree) {
+        if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], state.membrane_coeff,
+                          diagonal_add, omega, g_scale, state.ssor_precond[i], state.ssor_diag[i])) {
+          ok[part] = false;
+        }
+        continue;
+      }
       Eigen::Matrix3d a = state.membrane_coeff * MembraneDiagonal(model, state, i);
-      a.diagonal().array() += model.mass[i];
-      if (model.components.bending) a.diagonal().array() += state.bending_coeff * model.bending.diag[i];
-      // S A S + (I - S) and its inverse; a free vertex (most of them) has S = I
-      const bool free = state.filter[i] == FilterKind::kFree;
-      const Eigen::Matrix3d s = free ? Eigen::Matrix3d::Identity() : FilterMatrix(state, i);
-      const Eigen::Matrix3d sas = free ? a : Eigen::Matrix3d(s * a * s);
+      a.diagonal().array() += diagonal_add;
+      // a constrained vertex: S A S + (I - S) and its inverse
+      const Eigen::Matrix3d s = FilterMatrix(state, i);
+      const Eigen::Matrix3d sas = s * a * s;
       Eigen::Matrix3d inverse;
-      if (!InvertSpd(free ? sas : Eigen::Matrix3d(sas + (Eigen::Matrix3d::Identity() - s)), inverse)) {
+      if (!InvertSpd(Eigen::Matrix3d(sas + (Eigen::Matrix3d::Identity() - s)), inverse)) {
         ok[part] = false;
         state.ssor_precond[i].setZero();
         state.ssor_diag[i].setZero();
         continue;
       }
-      state.ssor_precond[i] = Pack(free ? Eigen::Matrix3d(omega * inverse) : Eigen::Matrix3d(omega * inverse * s));
+      state.ssor_precond[i] = Pack(Eigen::Matrix3d(omega * inverse * s));
       state.ssor_diag[i] = Pack(Eigen::Matrix3d(g_scale * sas));
     }
   });
