@@ -67,12 +67,12 @@ FABRIC_INLINE V4 Min(V4 a, V4 b) noexcept { return V4(_mm_min_pd(a.lo, b.lo), _m
 // Loads and stores through a vector type of double's alignment and alias set. (A memcpy is
 // a character access to the compiler: it may alias anything, so after each store the sweeps
 // reloaded every pointer and index they held, from the stack.)
+typedef double V2Unaligned __attribute__((vector_size(16), aligned(8)));
 #if defined(__AVX__)
 typedef double V4Unaligned __attribute__((vector_size(32), aligned(8)));
 FABRIC_INLINE V4 Load(const double* d) noexcept { return *reinterpret_cast<const V4Unaligned*>(d); }
 FABRIC_INLINE void Store(double* d, V4 v) noexcept { *reinterpret_cast<V4Unaligned*>(d) = v; }
 #else
-typedef double V2Unaligned __attribute__((vector_size(16), aligned(8)));
 FABRIC_INLINE V4 Load(const double* d) noexcept {
   return V4(*reinterpret_cast<const V2Unaligned*>(d), *reinterpret_cast<const V2Unaligned*>(d + 2));
 }
@@ -87,6 +87,17 @@ FABRIC_INLINE V4 Load3(const double* d) noexcept {
   return _mm256_maskload_pd(d, _mm256_setr_epi64x(-1, -1, -1, 0));
 #else
   return V4(*reinterpret_cast<const V2Unaligned*>(d), _mm_load_sd(d + 2));
+#endif
+}
+// the first three lanes into a 3-vector of an Eigen vector, with no write past its third double
+// (two plain stores: a masked store is slow on some AMD cores)
+FABRIC_INLINE void Store3(double* d, V4 v) noexcept {
+#if defined(__AVX__)
+  *reinterpret_cast<V2Unaligned*>(d) = _mm256_castpd256_pd128(v);
+  _mm_store_sd(d + 2, _mm256_extractf128_pd(v, 1));
+#else
+  *reinterpret_cast<V2Unaligned*>(d) = v.lo;
+  _mm_store_sd(d + 2, v.hi);
 #endif
 }
 FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }

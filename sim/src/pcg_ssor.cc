@@ -325,7 +325,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   ApplyFilter(state, dv);
   dv += q;
   // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
-  for (int i = 0; i < nv; ++i) t[i] = Pack(Eigen::Vector3d(b0.segment<3>(3 * i)));
+  for (int i = 0; i < nv; ++i) Store(t[i], Load3(b0.data() + 3 * i));
   ForwardSweep(model, state, t, r);
   const double delta0 = GNorm2(model, state, r);
   // r = S (b - A dv), r̃ = E⁻¹ r
@@ -366,7 +366,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
       V4 d = {};
       for (int i = begin; i < end; ++i) {
         const V4 ti = Load(t[i]);
-        dv.segment<3>(3 * i) += alpha * t[i].head<3>();
+        Store3(dv.data() + 3 * i, Load3(dv.data() + 3 * i) + alpha * ti);
         const V4 ri = Load(r[i]) - alpha * (Load(u[i]) + ti), zi = Times(state.ssor_diag[i], ri);
         Store(r[i], ri);
         Store(u[i], zi);
