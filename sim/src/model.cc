@@ -80,6 +80,36 @@ int FindSlot(const BlockPattern& p, int row, int col) {
   return (it != end && *it == col) ? static_cast<int>(it - p.col.begin()) : -1;
 }
 
+// Model::block_bending and Model::sweep_bending from Model::bending
+void SplitBendingForSweeps(Model& m) {
+  const ScalarCsr& k = m.bending;
+  const int n = m.num_vertices;
+  m.block_bending.assign(m.pattern.num_stored, 0.0);
+  ScalarCsr& out = m.sweep_bending;
+  out = ScalarCsr{};
+  out.row_start.assign(n + 1, 0);
+  out.lower_end.assign(n, 0);
+  out.upper_begin.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    out.upper_begin[i] = -1;
+    for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
+      const int j = k.col[s];
+      const int slot = FindSlot(m.pattern, i, j);
+      if (slot >= 0) {
+        if (i < j) m.block_bending[m.pattern.block[slot]] = k.value[s];
+        continue;
+      }
+      if (j > i && out.upper_begin[i] < 0) out.upper_begin[i] = static_cast<int>(out.col.size());
+      out.col.push_back(j);
+      out.value.push_back(k.value[s]);
+      if (j < i) out.lower_end[i] = static_cast<int>(out.col.size());
+    }
+    out.row_start[i + 1] = static_cast<int>(out.col.size());
+    out.lower_end[i] = std::max(out.lower_end[i], out.row_start[i]);
+    if (out.upper_begin[i] < 0) out.upper_begin[i] = out.row_start[i + 1];
+  }
+}
+
 ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   ScalarCsr out;
   const int n = static_cast<int>(m.rows());
@@ -109,13 +139,13 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
 // its upper part those above; part 0 runs ascending, part 1 descending, the separator last
 void MakeSweepSlots(const Model& m, ThreadSplit& split) {
   const int nv = m.num_vertices;
-  const bool bending = !m.bending.row_start.empty();
+  const bool bending = !m.sweep_bending.row_start.empty();
   split.earlier.assign(nv, SweepSlots{});
   split.later.assign(nv, SweepSlots{});
   for (int i = 0; i < nv; ++i) {
     const int m_begin = m.pattern.row_start[i], m_diag = m.pattern.diag[i], m_end = m.pattern.row_start[i + 1];
-    const int b_begin = bending ? m.bending.row_start[i] : 0, b_end = bending ? m.bending.row_start[i + 1] : 0;
-    const int b_lower = bending ? m.bending.lower_end[i] : 0, b_upper = bending ? m.bending.upper_begin[i] : 0;
+    const int b_begin = bending ? m.sweep_bending.row_start[i] : 0, b_end = bending ? m.sweep_bending.row_start[i + 1] : 0;
+    const int b_lower = bending ? m.sweep_bending.lower_end[i] : 0, b_upper = bending ? m.sweep_bending.upper_begin[i] : 0;
     SweepSlots lower, upper;
     lower.transposed_begin = m_begin, lower.transposed_end = m_diag;
     lower.bending_begin[0] = b_begin, lower.bending_end[0] = b_lower;
@@ -133,7 +163,7 @@ void MakeSweepSlots(const Model& m, ThreadSplit& split) {
         return static_cast<int>(std::lower_bound(col.begin() + begin, col.begin() + end, b) - col.begin());
       };
       const int m_far = first_far(m.pattern.col, m_diag + 1, m_end);
-      const int b_far = bending ? first_far(m.bending.col, b_upper, b_end) : 0;
+      const int b_far = bending ? first_far(m.sweep_bending.col, b_upper, b_end) : 0;
       SweepSlots before = lower, after;
       before.plain_begin = m_far, before.plain_end = m_end;
       before.bending_begin[1] = b_far, before.bending_end[1] = b_end;
@@ -323,6 +353,7 @@ Result<Model> Compile(const SceneSpec& spec) {
     m.components.bending_damping = spec.material.damping.bend > 0.0;
     const CurvatureOperators ops = MakeCurvatureOperators(m);
     m.bending = ToScalarCsr(BendingHessian(m, ops, *spec.material.bend));
+    SplitBendingForSweeps(m);
   }
   m.split = MakeThreadSplit(m);
   return m;

@@ -47,12 +47,12 @@ struct SweepView {
   const SweepSlots* later;
   const int* membrane_col;
   const int* membrane_block;
-  const PackedBlock* blocks;  // State::stiffness_blocks
+  const PackedBlock* blocks;  // State::sweep_blocks
   const int* bending_col;
   const double* bending_value;
   const PackedBlock* precond;  // P_i
   const PackedBlock* g;        // G_i
-  double membrane_coeff, bending_coeff;
+  double bending_coeff;
 };
 
 SweepView ViewOf(const Model& model, const State& state) noexcept {
@@ -61,18 +61,18 @@ SweepView ViewOf(const Model& model, const State& state) noexcept {
                    model.split.later.data(),
                    model.pattern.col.data(),
                    model.pattern.block.data(),
-                   state.stiffness_blocks.data(),
-                   bending ? model.bending.col.data() : nullptr,
-                   bending ? model.bending.value.data() : nullptr,
+                   state.sweep_blocks.data(),
+                   bending ? model.sweep_bending.col.data() : nullptr,
+                   bending ? model.sweep_bending.value.data() : nullptr,
                    state.ssor_precond.data(),
                    state.ssor_diag.data(),
-                   state.membrane_coeff,
                    state.bending_coeff};
 }
 
-// c_m Σ K_ij x_j + c_b Σ K_b,ij x_j over a row's slots r. The blocks left of the diagonal are
-// stored transposed, Bᵀ x = (b0·x, b1·x, b2·x): their products are summed lane by lane and
-// reduced once per row.
+// Σ A_ij x_j over a row's slots r: the sweep blocks (c_m K_ij with the bending entries of the
+// membrane pattern folded in), then c_b Σ K_b,ij x_j over the bending entries outside it. The
+// blocks left of the diagonal are stored transposed, Bᵀ x = (b0·x, b1·x, b2·x): their products
+// are summed lane by lane and reduced once per row.
 template <bool kBending>
 FABRIC_INLINE V4 SlotSum(const SweepView& s, const SweepSlots& r, const Packed3* x) noexcept {
   V4 c0 = {}, c1 = {}, c2 = {};
@@ -87,7 +87,7 @@ FABRIC_INLINE V4 SlotSum(const SweepView& s, const SweepSlots& r, const Packed3*
   for (int k = r.plain_begin; k < r.plain_end; ++k) {
     membrane += Times(s.blocks[s.membrane_block[k]], Load(x[s.membrane_col[k]]));
   }
-  V4 sum = s.membrane_coeff * membrane;
+  V4 sum = membrane;
   if constexpr (kBending) {
     V4 bending = {};
     for (int h = 0; h < 2; ++h) {
@@ -279,8 +279,22 @@ bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double o
 bool BuildSsor(const Model& model, State& state) noexcept {
   const double omega = model.solver.ssor_omega;
   const double g_scale = (2.0 - omega) / omega;
+  const double cm = state.membrane_coeff;
   bool ok[2] = {true, true};
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
+    // the sweep blocks of these rows' upper slots (each stored block is the upper slot of one row)
+    const bool bending = model.components.bending;
+    for (int i = begin; i < end; ++i) {
+      for (int k = model.pattern.diag[i] + 1; k < model.pattern.row_start[i + 1]; ++k) {
+        const int b = model.pattern.block[k];
+        const double* kd = state.stiffness_blocks[b].data();
+        double* sd = state.sweep_blocks[b].data();
+        const double kb = bending ? state.bending_coeff * model.block_bending[b] : 0.0;
+        Store(sd, cm * Load(kd) + V4{kb, 0.0, 0.0, 0.0});
+        Store(sd + 4, cm * Load(kd + 4) + V4{0.0, kb, 0.0, 0.0});
+        Store(sd + 8, cm * Load(kd + 8) + V4{0.0, 0.0, kb, 0.0});
+      }
+    }
     for (int i = begin; i < end; ++i) {
       const double diagonal_add = model.mass[i] + (model.components.bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
       if (state.filter[i] == FilterKind::kFree) {

@@ -136,6 +136,12 @@ struct Model {
   // Bending: the constant Hessian K_b of the quadratic bending energy ½ x' (K_b ⊗ I3) x,
   // in N/m. Empty (no rows) when the scene has no bending.
   ScalarCsr bending;
+  // K_b split for the SSOR sweeps: the value at each stored membrane block's (i, j) (0 where
+  // there is none, and for the diagonal blocks), which the sweeps add to that block, and the
+  // entries outside the membrane pattern (the bending stencil's second ring), which they apply
+  // on their own (diag unused). Both empty without bending.
+  std::vector<double> block_bending;  // (pattern.num_stored)
+  ScalarCsr sweep_bending;
 
   ThreadSplit split;
 
