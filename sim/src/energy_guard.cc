@@ -100,11 +100,7 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
     const ElementLanes el = LoadElements(b);
     const CornerLanes c = GatherCorners(b, x.data());
     // exactly as ComputeForces(kRecompute) computes them, so that the next step can reuse them
-    const PolarLanes p = Polar(el, c);
-    for (int lane = 0; lane < b.count; ++lane) {
-      const int t = b.t[lane];
-      rotation[t] = HasRotation(p, lane) ? Lane(p.r, lane) : fallback[t];
-    }
+    StoreRotations(b, Polar(el, c), fallback, rotation);
     e += SumOfLanes(Energies(el, GatherRotations(b, rotation), c, model.elasticity), b.count);
   }
   return e;

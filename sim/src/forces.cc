@@ -48,10 +48,7 @@ void AddBatch(const Model& model, State& state, const TriangleLanes& b, Rotation
   const internal::ElementLanes e = internal::LoadElements(b);
   const internal::CornerLanes c = internal::GatherCorners(b, state.x.data());
   if (rotations == RotationUpdate::kRecompute) {
-    const internal::PolarLanes p = internal::Polar(e, c);
-    for (int lane = 0; lane < b.count; ++lane) {
-      if (internal::HasRotation(p, lane)) state.rotation[b.t[lane]] = internal::Lane(p.r, lane);
-    }
+    internal::StoreRotations(b, internal::Polar(e, c), state.rotation, state.rotation);
   }
   internal::ForceLanes out;
   internal::Forces(e, internal::GatherRotations(b, state.rotation), c, model.elasticity,

@@ -94,6 +94,19 @@ PolarLanes Polar(const ElementLanes& e, const CornerLanes& c) noexcept {
   return {{cs * w0 + sn * w1, cs * w1 - sn * w0}, nn, l1_squared, r_squared, scale};
 }
 
+void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
+                    const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
+                    std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept {
+  for (int lane = 0; lane < b.count; ++lane) {
+    const int t = b.t[lane];
+    if (HasRotation(p, lane)) {
+      rotation[t] = Lane(p.r, lane);
+    } else if (&fallback != &rotation) {
+      rotation[t] = fallback[t];
+    }
+  }
+}
+
 V4 Energies(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c, const Eigen::Matrix3d& elasticity) noexcept {
   // ½ u' K u with K = A B' C B is ½ A ε' C ε
   const StrainLanes strain = Strain(e, r, c);

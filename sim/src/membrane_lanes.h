@@ -70,6 +70,12 @@ inline bool HasRotation(const PolarLanes& p, int lane) noexcept {
          std::isfinite(p.scale[lane]);
 }
 
+// rotation[t] of each used lane's triangle t: the lane's rotation, or fallback[t] for a collapsed
+// triangle (fallback may be rotation itself: the last rotation is kept)
+void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
+                    const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
+                    std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept;
+
 // ½ A ε'σ, the membrane energy of each lane under the rotation r
 V4 Energies(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c, const Eigen::Matrix3d& elasticity) noexcept;
 

@@ -80,36 +80,6 @@ int FindSlot(const BlockPattern& p, int row, int col) {
   return (it != end && *it == col) ? static_cast<int>(it - p.col.begin()) : -1;
 }
 
-// Model::block_bending and Model::sweep_bending from Model::bending
-void SplitBendingForSweeps(Model& m) {
-  const ScalarCsr& k = m.bending;
-  const int n = m.num_vertices;
-  m.block_bending.assign(m.pattern.num_stored, 0.0);
-  ScalarCsr& out = m.sweep_bending;
-  out = ScalarCsr{};
-  out.row_start.assign(n + 1, 0);
-  out.lower_end.assign(n, 0);
-  out.upper_begin.assign(n, 0);
-  for (int i = 0; i < n; ++i) {
-    out.upper_begin[i] = -1;
-    for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
-      const int j = k.col[s];
-      const int slot = FindSlot(m.pattern, i, j);
-      if (slot >= 0) {
-        if (i < j) m.block_bending[m.pattern.block[slot]] = k.value[s];
-        continue;
-      }
-      if (j > i && out.upper_begin[i] < 0) out.upper_begin[i] = static_cast<int>(out.col.size());
-      out.col.push_back(j);
-      out.value.push_back(k.value[s]);
-      if (j < i) out.lower_end[i] = static_cast<int>(out.col.size());
-    }
-    out.row_start[i + 1] = static_cast<int>(out.col.size());
-    out.lower_end[i] = std::max(out.lower_end[i], out.row_start[i]);
-    if (out.upper_begin[i] < 0) out.upper_begin[i] = out.row_start[i + 1];
-  }
-}
-
 ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   ScalarCsr out;
   const int n = static_cast<int>(m.rows());
@@ -133,6 +103,26 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
     out.upper_begin[i] = std::max(out.upper_begin[i], out.row_start[i]);
   }
   return out;
+}
+
+// Model::block_bending and Model::sweep_bending from Model::bending
+void SplitBendingForSweeps(Model& m) {
+  const ScalarCsr& k = m.bending;
+  m.block_bending.assign(m.pattern.num_stored, 0.0);
+  std::vector<Eigen::Triplet<double>> outside;  // the entries outside the membrane pattern
+  for (int i = 0; i < m.num_vertices; ++i) {
+    for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
+      const int j = k.col[s], slot = FindSlot(m.pattern, i, j);
+      if (slot < 0) {
+        outside.emplace_back(i, j, k.value[s]);
+      } else if (i < j) {
+        m.block_bending[m.pattern.block[slot]] = k.value[s];
+      }
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> rest(m.num_vertices, m.num_vertices);
+  rest.setFromTriplets(outside.begin(), outside.end());
+  m.sweep_bending = ToScalarCsr(rest);
 }
 
 // ThreadSplit::earlier and later from the parts: a row's lower part holds the columns below it,

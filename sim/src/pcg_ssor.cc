@@ -26,7 +26,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "packed.h"
 #include "parallel.h"
@@ -83,11 +82,10 @@ FABRIC_INLINE V4 SlotSum(const SweepView& s, const SweepSlots& r, const Packed3*
     c1 += Load(b + 4) * xj;
     c2 += Load(b + 8) * xj;
   }
-  V4 membrane = Sums(c0, c1, c2);
+  V4 sum = Sums(c0, c1, c2);
   for (int k = r.plain_begin; k < r.plain_end; ++k) {
-    membrane += Times(s.blocks[s.membrane_block[k]], Load(x[s.membrane_col[k]]));
+    sum += Times(s.blocks[s.membrane_block[k]], Load(x[s.membrane_col[k]]));
   }
-  V4 sum = membrane;
   if constexpr (kBending) {
     V4 bending = {};
     for (int h = 0; h < 2; ++h) {
@@ -229,49 +227,55 @@ double GNorm2(const Model& model, const State& state, const Packed& x) noexcept 
   });
 }
 
-// The inverse of a symmetric 3x3 matrix by cofactors, false unless it is positive definite
-// (Sylvester: the leading minors are positive) and finite
+// The inverse of the symmetric 3x3 matrix m = [[m00, m01, m02], [., m11, m12], [., ., m22]] by
+// cofactors, its six entries in the same order; false unless m is positive definite
+// (Sylvester: the leading minors are positive) and the inverse finite
+struct Symmetric3 {
+  double m00, m01, m02, m11, m12, m22;
+};
+bool InvertSpd(const Symmetric3& m, Symmetric3& inverse) noexcept {
+  const double c00 = m.m11 * m.m22 - m.m12 * m.m12, c01 = m.m02 * m.m12 - m.m01 * m.m22;
+  const double c02 = m.m01 * m.m12 - m.m02 * m.m11;
+  const double det = m.m00 * c00 + m.m01 * c01 + m.m02 * c02, minor2 = m.m00 * m.m11 - m.m01 * m.m01;
+  if (!(m.m00 > 0.0) || !(minor2 > 0.0) || !(det > 0.0) || !std::isfinite(det)) return false;
+  const double r = 1.0 / det;
+  inverse = {r * c00, r * c01, r * c02, r * (m.m00 * m.m22 - m.m02 * m.m02), r * (m.m02 * m.m01 - m.m00 * m.m12),
+             r * minor2};
+  // an overflowed entry makes the sum infinite or NaN
+  return std::isfinite(inverse.m00 + inverse.m01 + inverse.m02 + inverse.m11 + inverse.m12 + inverse.m22);
+}
 bool InvertSpd(const Eigen::Matrix3d& m, Eigen::Matrix3d& inverse) noexcept {
-  const double c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
-  const double c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
-  const double c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
-  const double det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
-  const double minor2 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
-  if (!(m(0, 0) > 0.0) || !(minor2 > 0.0) || !(det > 0.0) || !std::isfinite(det)) return false;
-  const double c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
-  const double c12 = m(0, 2) * m(0, 1) - m(0, 0) * m(1, 2);
-  inverse << c00, c01, c02, c01, c11, c12, c02, c12, minor2;
-  inverse *= 1.0 / det;
-  return inverse.allFinite();
+  Symmetric3 i;
+  if (!InvertSpd(Symmetric3{m(0, 0), m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2)}, i)) return false;
+  inverse << i.m00, i.m01, i.m02, i.m01, i.m11, i.m12, i.m02, i.m12, i.m22;
+  return true;
+}
+
+// packed columns of a symmetric 3x3 matrix times s
+void StoreScaled(const Symmetric3& m, double s, PackedBlock& out) noexcept {
+  double* d = out.data();
+  Store(d, V4{s * m.m00, s * m.m01, s * m.m02, 0.0});
+  Store(d + 4, V4{s * m.m01, s * m.m11, s * m.m12, 0.0});
+  Store(d + 8, V4{s * m.m02, s * m.m12, s * m.m22, 0.0});
 }
 
 // P_i = ω A_ii⁻¹ and G_i = ((2 - ω) / ω) A_ii of a free vertex (S = I, most of them), with
-// A_ii = c_m K_ii + diagonal_add I, straight from the packed block into the packed results: the
-// inverse by cofactors, false (and zeros) unless A_ii is positive definite (InvertSpd's test)
+// A_ii = c_m K_ii + diagonal_add I, straight from the packed block into the packed results,
+// without 3x3 temporaries; false (and zeros) unless A_ii is positive definite
 bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double omega, double g_scale,
                   PackedBlock& precond, PackedBlock& g) noexcept {
   const double* d = k.data();  // column c, row r at d[4 c + r]; K_ii is symmetric
-  const double m00 = cm * d[0] + diagonal_add, m11 = cm * d[5] + diagonal_add, m22 = cm * d[10] + diagonal_add;
-  const double m01 = cm * d[4], m02 = cm * d[8], m12 = cm * d[9];
-  const double c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11;
-  const double det = m00 * c00 + m01 * c01 + m02 * c02, minor2 = m00 * m11 - m01 * m01;
-  if (!(m00 > 0.0) || !(minor2 > 0.0) || !(det > 0.0) || !std::isfinite(det)) {
+  const Symmetric3 a{cm * d[0] + diagonal_add, cm * d[4], cm * d[8], cm * d[5] + diagonal_add, cm * d[9],
+                     cm * d[10] + diagonal_add};
+  Symmetric3 inverse;
+  if (!InvertSpd(a, inverse)) {
     precond.setZero();
     g.setZero();
     return false;
   }
-  const double c11 = m00 * m22 - m02 * m02, c12 = m02 * m01 - m00 * m12;
-  const double w = omega / det;
-  const V4 p0 = {w * c00, w * c01, w * c02, 0.0}, p1 = {w * c01, w * c11, w * c12, 0.0},
-           p2 = {w * c02, w * c12, w * minor2, 0.0};
-  double* pd = precond.data();
-  Store(pd, p0), Store(pd + 4, p1), Store(pd + 8, p2);
-  double* gd = g.data();
-  Store(gd, V4{g_scale * m00, g_scale * m01, g_scale * m02, 0.0});
-  Store(gd + 4, V4{g_scale * m01, g_scale * m11, g_scale * m12, 0.0});
-  Store(gd + 8, V4{g_scale * m02, g_scale * m12, g_scale * m22, 0.0});
-  // an overflowed entry makes the sum infinite or NaN
-  return std::isfinite(Sum(p0 + p1 + p2));
+  StoreScaled(inverse, omega, precond);
+  StoreScaled(a, g_scale, g);
+  return true;
 }
 
 }  // namespace
@@ -280,10 +284,10 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   const double omega = model.solver.ssor_omega;
   const double g_scale = (2.0 - omega) / omega;
   const double cm = state.membrane_coeff;
+  const bool bending = model.components.bending;
   bool ok[2] = {true, true};
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
     // the sweep blocks of these rows' upper slots (each stored block is the upper slot of one row)
-    const bool bending = model.components.bending;
     for (int i = begin; i < end; ++i) {
       for (int k = model.pattern.diag[i] + 1; k < model.pattern.row_start[i + 1]; ++k) {
         const int b = model.pattern.block[k];
@@ -296,15 +300,15 @@ bool BuildSsor(const Model& model, State& state) noexcept {
       }
     }
     for (int i = begin; i < end; ++i) {
-      const double diagonal_add = model.mass[i] + (model.components.bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
+      const double diagonal_add = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
       if (state.filter[i] == FilterKind::kFree) {
-        if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], state.membrane_coeff,
-                          diagonal_add, omega, g_scale, state.ssor_precond[i], state.ssor_diag[i])) {
+        if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], cm, diagonal_add, omega,
+                          g_scale, state.ssor_precond[i], state.ssor_diag[i])) {
           ok[part] = false;
         }
         continue;
       }
-      Eigen::Matrix3d a = state.membrane_coeff * MembraneDiagonal(model, state, i);
+      Eigen::Matrix3d a = cm * MembraneDiagonal(model, state, i);
       a.diagonal().array() += diagonal_add;
       // a constrained vertex: S A S + (I - S) and its inverse
       const Eigen::Matrix3d s = FilterMatrix(state, i);
