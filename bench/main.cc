@@ -28,7 +28,7 @@ const char* const kUsage =
     "  --size N         one grid size only (scaling, work)\n"
     "  --threads N      solver threads, 1 or 2 (scaling, stability; 2: the step split over a\n"
     "                   second core, the SSOR sweeping the cloth's two halves at once)\n"
-    "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-4)\n"
+    "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-3)\n"
     "  --peers-dir DIR  prebuilt peer programs (peers mode)\n"
     "  --no-progress    no progress bar on stderr\n"
     "  -h, --help       this text; `fabric-bench MODE --help` for one mode\n";

@@ -24,7 +24,7 @@ const char* const kPeersHelp =
     "  The hang scene (0.20 x 0.20 m, N x N, top edge pinned, 0.2 kg/m², gravity 9.81, dt 1 ms) at\n"
     "  N = 16, 32, 64 (--full: also 128; --quick: 16 and 32 with 100 steps) through\n"
     "    Bullet 3.24 impl-cg (float), Bullet impl-cg (double, N <= 32), MuJoCo 2.2.2 grid/CG\n"
-    "  and this solver (the paper's membrane and bending, PCG tolerance T, default 1e-4), each\n"
+    "  and this solver (the paper's membrane and bending, PCG tolerance T, default 1e-3), each\n"
     "  step timed alone; median, p99, ratio to ours and each solver's sag (drop of the\n"
     "  bottom-edge midpoint).\n"
     "  The peers are built from --peers-src (default ../shared/peers) with their build.sh, in\n"

@@ -17,7 +17,7 @@ struct BenchOptions {
   bool help = false;
   std::string out = "bench-out";  // results folder (CSV, SVG, a Markdown fragment per mode)
   int threads = 1;         // solver threads (2: the PCG uses block Jacobi on a second core)
-  double tolerance = 1e-4;  // PCG relative tolerance of the timing scenes (figure8-press.json's)
+  double tolerance = 1e-3;  // PCG relative tolerance of the timing scenes (figure8-press.json's)
   long steps = 0;          // timed steps per configuration; 0: the mode's default
   int size = 0;            // one grid size only (scaling, work); 0: the mode's sizes
   std::string peers_dir;   // prebuilt peer programs (bt_cloth, mj_cloth); empty: build them

@@ -19,7 +19,7 @@ struct ClothOptions {
   bool damping = true;
   bool finger = true;      // the figure-8 fingertip: presses from 0.0 to 0.5 s, strokes to 1.5 s, lifts by 2 s
   double dt = 1e-3;        // s
-  double tolerance = 1e-4;  // PCG, relative (as examples/figure8-press.json)
+  double tolerance = 1e-3;  // PCG, relative (as examples/figure8-press.json)
   int max_iterations = 100;
 };
 

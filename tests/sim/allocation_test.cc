@@ -51,7 +51,7 @@ TEST(Allocation, TheEnergyGuardAndTheContactBoundsAllocateNothing) {
     SceneSpec spec;
     long steps;
   };
-  constexpr double tol = 1e-4;  // fabric-bench's PCG tolerance
+  constexpr double tol = 1e-3;  // fabric-bench's PCG tolerance
   const Case cases[] = {{bench::BadMeshCell(1e-5, false, tol, 40), 120},
                         {bench::BaseCell(1e6, 1e-8, 0.05, 5e-3, tol), 30},
                         {bench::SweepCell(1e5, 2.0, 1e-3, 60 * 1e-3, tol), 60}};

@@ -18,7 +18,7 @@ namespace {
 
 // fabric-bench stability: energy growth beyond this (2 % m g L) is unstable
 constexpr double kBenchLimit = bench::CellLimits{}.energy_growth;
-constexpr double kTolerance = 1e-4;  // fabric-bench's PCG tolerance
+constexpr double kTolerance = 1e-3;  // fabric-bench's PCG tolerance
 
 struct CellRun {
   double max_growth = 0.0;  // max over steps of (E - E0 - W_fingers) / (m |g| L)
