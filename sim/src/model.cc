@@ -85,83 +85,92 @@ ScalarCsr ToScalarCsr(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m) {
   const int n = static_cast<int>(m.rows());
   out.row_start.assign(n + 1, 0);
   out.diag.assign(n, 0.0);
-  out.lower_end.assign(n, 0);
-  out.upper_begin.assign(n, 0);
   for (int i = 0; i < n; ++i) {
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(m, i); it; ++it) {
       if (it.value() == 0.0) continue;
-      const int slot = static_cast<int>(out.col.size());
-      if (it.col() < i) out.lower_end[i] = slot + 1;
-      if (it.col() <= i) out.upper_begin[i] = slot + 1;
       out.col.push_back(static_cast<int>(it.col()));
       out.value.push_back(it.value());
       if (it.col() == i) out.diag[i] = it.value();
     }
     out.row_start[i + 1] = static_cast<int>(out.col.size());
-    // rows without lower (upper) entries: the parts start (end) at the row's start
-    out.lower_end[i] = std::max(out.lower_end[i], out.row_start[i]);
-    out.upper_begin[i] = std::max(out.upper_begin[i], out.row_start[i]);
   }
   return out;
 }
 
-// Model::block_bending and Model::sweep_bending from Model::bending
-void SplitBendingForSweeps(Model& m) {
-  const ScalarCsr& k = m.bending;
-  m.block_bending.assign(m.pattern.num_stored, 0.0);
-  std::vector<Eigen::Triplet<double>> outside;  // the entries outside the membrane pattern
-  for (int i = 0; i < m.num_vertices; ++i) {
-    for (int s = k.row_start[i]; s < k.row_start[i + 1]; ++s) {
-      const int j = k.col[s], slot = FindSlot(m.pattern, i, j);
-      if (slot < 0) {
-        outside.emplace_back(i, j, k.value[s]);
-      } else if (i < j) {
-        m.block_bending[m.pattern.block[slot]] = k.value[s];
-      }
-    }
-  }
-  Eigen::SparseMatrix<double, Eigen::RowMajor> rest(m.num_vertices, m.num_vertices);
-  rest.setFromTriplets(outside.begin(), outside.end());
-  m.sweep_bending = ToScalarCsr(rest);
+// K_b(i, j), 0 where the row has no such entry
+double BendingEntry(const ScalarCsr& k, int i, int j) {
+  const auto begin = k.col.begin() + k.row_start[i], end = k.col.begin() + k.row_start[i + 1];
+  const auto it = std::lower_bound(begin, end, j);
+  return it != end && *it == j ? k.value[it - k.col.begin()] : 0.0;
 }
 
-// ThreadSplit::earlier and later from the parts: a row's lower part holds the columns below it,
-// its upper part those above; part 0 runs ascending, part 1 descending, the separator last
-void MakeSweepSlots(const Model& m, ThreadSplit& split) {
-  const int nv = m.num_vertices;
-  const bool bending = !m.sweep_bending.row_start.empty();
-  split.earlier.assign(nv, SweepSlots{});
-  split.later.assign(nv, SweepSlots{});
-  for (int i = 0; i < nv; ++i) {
-    const int m_begin = m.pattern.row_start[i], m_diag = m.pattern.diag[i], m_end = m.pattern.row_start[i + 1];
-    const int b_begin = bending ? m.sweep_bending.row_start[i] : 0, b_end = bending ? m.sweep_bending.row_start[i + 1] : 0;
-    const int b_lower = bending ? m.sweep_bending.lower_end[i] : 0, b_upper = bending ? m.sweep_bending.upper_begin[i] : 0;
-    SweepSlots lower, upper;
-    lower.transposed_begin = m_begin, lower.transposed_end = m_diag;
-    lower.bending_begin[0] = b_begin, lower.bending_end[0] = b_lower;
-    upper.plain_begin = m_diag + 1, upper.plain_end = m_end;
-    upper.bending_begin[0] = b_upper, upper.bending_end[0] = b_end;
-    if (i < split.part0_end) {
-      split.earlier[i] = lower, split.later[i] = upper;
-    } else if (i >= split.part1_begin) {
-      split.earlier[i] = upper, split.later[i] = lower;
-    } else {
-      // a separator row: its columns in part 1 (from part1_begin on) were visited before it,
-      // the separator rows above it come after it
-      const int b = split.part1_begin;
-      auto first_far = [b](const std::vector<int>& col, int begin, int end) {
-        return static_cast<int>(std::lower_bound(col.begin() + begin, col.begin() + end, b) - col.begin());
-      };
-      const int m_far = first_far(m.pattern.col, m_diag + 1, m_end);
-      const int b_far = bending ? first_far(m.sweep_bending.col, b_upper, b_end) : 0;
-      SweepSlots before = lower, after;
-      before.plain_begin = m_far, before.plain_end = m_end;
-      before.bending_begin[1] = b_far, before.bending_end[1] = b_end;
-      after.plain_begin = m_diag + 1, after.plain_end = m_far;
-      after.bending_begin[0] = b_upper, after.bending_end[0] = b_far;
-      split.earlier[i] = before, split.later[i] = after;
-    }
+// The rank of each vertex in the forward sweep: part 0 ascending, part 1 descending, then the
+// separator ascending. Part 0 and part 1 share no block, so their ranks are never compared.
+std::vector<int> ForwardRanks(int nv, const ThreadSplit& split) {
+  std::vector<int> rank(nv);
+  const int n1 = nv - split.part1_begin;
+  for (int v = 0; v < nv; ++v) {
+    rank[v] = v < split.part0_end ? v
+              : v >= split.part1_begin ? split.part0_end + (nv - 1 - v)
+                                       : split.part0_end + n1 + (v - split.part0_end);
   }
+  return rank;
+}
+
+// ThreadSplit::forward and backward: every off-diagonal entry (i, j) of A's pattern (membrane
+// blocks, bending entries) goes to row i of the forward stream when the forward sweep visits j
+// before i, else to row i of the backward stream; the rows in the order their sweep visits
+// them
+void MakeSweepStreams(const Model& m, ThreadSplit& split) {
+  const int nv = m.num_vertices;
+  const bool bending = !m.bending.row_start.empty();
+  const BlockPattern& p = m.pattern;
+  const std::vector<int> rank = ForwardRanks(nv, split);
+  std::vector<int> order(nv);  // the forward sweep's visiting order
+  for (int v = 0; v < nv; ++v) order[rank[v]] = v;
+  // a row's entries in the order its sweep computed their columns, the latest last: the sum
+  // over them then waits on the row just computed only at its end
+  auto by_visit = [&](std::vector<std::pair<int, int>>& entries, bool forward) {
+    std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+      return forward ? rank[a.first] < rank[b.first] : rank[a.first] > rank[b.first];
+    });
+  };
+  std::vector<std::pair<int, int>> blocks, bends;  // (column, slot)
+  auto fill = [&](SweepStream& stream, bool forward) {
+    stream = SweepStream{};
+    stream.rows.assign(nv, SweepRow{});
+    for (int r = 0; r < nv; ++r) {
+      const int i = order[forward ? r : nv - 1 - r];
+      auto wanted = [&](int j) { return j != i && (rank[j] < rank[i]) == forward; };
+      blocks.clear();
+      bends.clear();
+      for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
+        if (wanted(p.col[k])) blocks.emplace_back(p.col[k], k);
+      }
+      for (int k = bending ? m.bending.row_start[i] : 0; k < (bending ? m.bending.row_start[i + 1] : 0); ++k) {
+        const int j = m.bending.col[k];
+        if (wanted(j) && m.bending.value[k] != 0.0 && FindSlot(p, i, j) < 0) bends.emplace_back(j, k);
+      }
+      by_visit(blocks, forward);
+      by_visit(bends, forward);
+      SweepRow& row = stream.rows[i];
+      row.block_begin = static_cast<int>(stream.block_col.size());
+      for (const auto& [j, k] : blocks) {
+        stream.block_col.push_back(4 * j);
+        stream.block_source.push_back(p.block[k]);
+        stream.block_bending.push_back(bending ? BendingEntry(m.bending, i, j) : 0.0);
+      }
+      row.block_end = static_cast<int>(stream.block_col.size());
+      row.bending_begin = static_cast<int>(stream.bending_col.size());
+      for (const auto& [j, k] : bends) {
+        stream.bending_col.push_back(4 * j);
+        stream.bending_value.push_back(m.bending.value[k]);
+      }
+      row.bending_end = static_cast<int>(stream.bending_col.size());
+    }
+  };
+  fill(split.forward, true);
+  fill(split.backward, false);
 }
 
 // The triangles split.triangles[begin, end) four at a time, appended to split.lanes
@@ -207,7 +216,7 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   split.triangles_part0_end = split.triangles_part1_end = m.num_triangles;
   split.blocks_part0_end = m.pattern.num_stored;
   if (nv < 16) {
-    MakeSweepSlots(m, split);
+    MakeSweepStreams(m, split);
     MakeLanes(m, split);
     return split;
   }
@@ -227,7 +236,7 @@ ThreadSplit MakeThreadSplit(const Model& m) {
     split.part0_end = a;
     split.part1_begin = b;
   }
-  MakeSweepSlots(m, split);
+  MakeSweepStreams(m, split);
 
   split.vertex_half = nv / 2;
   std::vector<int> part0, part1, straddling;
@@ -343,7 +352,6 @@ Result<Model> Compile(const SceneSpec& spec) {
     m.components.bending_damping = spec.material.damping.bend > 0.0;
     const CurvatureOperators ops = MakeCurvatureOperators(m);
     m.bending = ToScalarCsr(BendingHessian(m, ops, *spec.material.bend));
-    SplitBendingForSweeps(m);
   }
   m.split = MakeThreadSplit(m);
   return m;

@@ -41,59 +41,51 @@ using Packed = std::vector<Packed3>;
 // What a sweep row reads, as raw pointers and values: the compiler keeps them in registers or
 // one load away. (Reached through Model and State, they were reloaded for every row, and with
 // two interleaved rows the sweep spent as many instructions on that as on its products.)
-struct SweepView {
-  const SweepSlots* earlier;  // Model::split
-  const SweepSlots* later;
-  const int* membrane_col;
-  const int* membrane_block;
-  const PackedBlock* blocks;  // State::sweep_blocks
+struct StreamView {
+  const SweepRow* rows;
+  const int* block_col;
+  const PackedBlock* blocks;  // State::sweep_forward or sweep_backward
   const int* bending_col;
   const double* bending_value;
+};
+struct SweepView {
+  StreamView forward, backward;
   const PackedBlock* precond;  // P_i
   const PackedBlock* g;        // G_i
   double bending_coeff;
 };
 
-SweepView ViewOf(const Model& model, const State& state) noexcept {
-  const bool bending = model.components.bending;
-  return SweepView{model.split.earlier.data(),
-                   model.split.later.data(),
-                   model.pattern.col.data(),
-                   model.pattern.block.data(),
-                   state.sweep_blocks.data(),
-                   bending ? model.sweep_bending.col.data() : nullptr,
-                   bending ? model.sweep_bending.value.data() : nullptr,
-                   state.ssor_precond.data(),
-                   state.ssor_diag.data(),
-                   state.bending_coeff};
+StreamView StreamOf(const SweepStream& stream, const std::vector<PackedBlock>& blocks) noexcept {
+  return StreamView{stream.rows.data(), stream.block_col.data(), blocks.data(), stream.bending_col.data(),
+                    stream.bending_value.data()};
 }
 
-// Σ A_ij x_j over a row's slots r: the sweep blocks (c_m K_ij with the bending entries of the
-// membrane pattern folded in), then c_b Σ K_b,ij x_j over the bending entries outside it. The
-// blocks left of the diagonal are stored transposed, Bᵀ x = (b0·x, b1·x, b2·x): their products
-// are summed lane by lane and reduced once per row.
+SweepView ViewOf(const Model& model, const State& state) noexcept {
+  return SweepView{StreamOf(model.split.forward, state.sweep_forward),
+                   StreamOf(model.split.backward, state.sweep_backward), state.ssor_precond.data(),
+                   state.ssor_diag.data(), state.bending_coeff};
+}
+
+// Σ A_ij x_j over a row of a stream: its blocks (c_m K_ij with the bending entries of the
+// membrane pattern folded in), each stored as its rows, A_ij x = (a0·x, a1·x, a2·x), summed
+// lane by lane and reduced once; then c_b Σ K_b,ij x_j over its bending entries outside the
+// membrane pattern. x is a packed vector (four doubles a vertex), the columns offsets into it.
 template <bool kBending>
-FABRIC_INLINE V4 SlotSum(const SweepView& s, const SweepSlots& r, const Packed3* x) noexcept {
+FABRIC_INLINE V4 RowSum(const StreamView& s, double bending_coeff, int i, const double* x) noexcept {
+  const SweepRow r = s.rows[i];
   V4 c0 = {}, c1 = {}, c2 = {};
-  for (int k = r.transposed_begin; k < r.transposed_end; ++k) {
-    const double* b = s.blocks[s.membrane_block[k]].data();
-    const V4 xj = Load(x[s.membrane_col[k]]);
-    c0 += Load(b) * xj;
-    c1 += Load(b + 4) * xj;
-    c2 += Load(b + 8) * xj;
+  for (int k = r.block_begin; k < r.block_end; ++k) {
+    const double* a = s.blocks[k].data();
+    const V4 xj = Load(x + s.block_col[k]);
+    c0 += Load(a) * xj;
+    c1 += Load(a + 4) * xj;
+    c2 += Load(a + 8) * xj;
   }
   V4 sum = Sums(c0, c1, c2);
-  for (int k = r.plain_begin; k < r.plain_end; ++k) {
-    sum += Times(s.blocks[s.membrane_block[k]], Load(x[s.membrane_col[k]]));
-  }
   if constexpr (kBending) {
     V4 bending = {};
-    for (int h = 0; h < 2; ++h) {
-      for (int k = r.bending_begin[h]; k < r.bending_end[h]; ++k) {
-        bending += s.bending_value[k] * Load(x[s.bending_col[k]]);
-      }
-    }
-    sum += s.bending_coeff * bending;
+    for (int k = r.bending_begin; k < r.bending_end; ++k) bending += s.bending_value[k] * Load(x + s.bending_col[k]);
+    sum += bending_coeff * bending;
   }
   return sum;
 }
@@ -115,7 +107,7 @@ template <bool kBending, bool kIteration>
 FABRIC_INLINE void ForwardRow(const SweepView& s, const SweepVectors& v, V4& dot, int i) noexcept {
   V4 w = Load(v.src[i]);
   if constexpr (kIteration) w -= Times(s.g[i], Load(v.t[i]));
-  const V4 ui = Times(s.precond[i], w - SlotSum<kBending>(s, s.earlier[i], v.u));
+  const V4 ui = Times(s.precond[i], w - RowSum<kBending>(s.forward, s.bending_coeff, i, v.u->data()));
   Store(v.u[i], ui);
   if constexpr (kIteration) dot += Load(v.y[i]) * ui;
 }
@@ -129,7 +121,7 @@ FABRIC_INLINE void BackwardRow(const SweepView& s, const SweepVectors& v, V4& do
     pi = Load(v.z[i]) + v.beta * pi;
     Store(v.p[i], pi);
   }
-  const V4 ti = Times(s.precond[i], pi - SlotSum<kBending>(s, s.later[i], v.t));
+  const V4 ti = Times(s.precond[i], pi - RowSum<kBending>(s.backward, s.bending_coeff, i, v.t->data()));
   Store(v.t[i], ti);
   dot += pi * ti;
 }
@@ -278,6 +270,28 @@ bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double o
   return true;
 }
 
+// The blocks of row i of a stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at data() + 4 r. The
+// stored block of (i, j) holds the columns of K_ij where i < j, so its rows are the transpose;
+// where i > j it holds those of K_ji, and the columns of K_ji are the rows of A_ij = K_jiᵀ.
+void FillSweepBlocks(const SweepStream& stream, int i, const State& state, double cm, bool bending,
+                     std::vector<PackedBlock>& out) noexcept {
+  const SweepRow r = stream.rows[i];
+  for (int k = r.block_begin; k < r.block_end; ++k) {
+    const double* d = state.stiffness_blocks[stream.block_source[k]].data();
+    const double kb = bending ? state.bending_coeff * stream.block_bending[k] : 0.0;
+    double* a = out[k].data();
+    if (4 * i < stream.block_col[k]) {
+      Store(a, cm * V4{d[0], d[4], d[8], 0.0} + V4{kb, 0.0, 0.0, 0.0});
+      Store(a + 4, cm * V4{d[1], d[5], d[9], 0.0} + V4{0.0, kb, 0.0, 0.0});
+      Store(a + 8, cm * V4{d[2], d[6], d[10], 0.0} + V4{0.0, 0.0, kb, 0.0});
+    } else {
+      Store(a, cm * Load(d) + V4{kb, 0.0, 0.0, 0.0});
+      Store(a + 4, cm * Load(d + 4) + V4{0.0, kb, 0.0, 0.0});
+      Store(a + 8, cm * Load(d + 8) + V4{0.0, 0.0, kb, 0.0});
+    }
+  }
+}
+
 }  // namespace
 
 bool BuildSsor(const Model& model, State& state) noexcept {
@@ -287,17 +301,10 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   const bool bending = model.components.bending;
   bool ok[2] = {true, true};
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
-    // the sweep blocks of these rows' upper slots (each stored block is the upper slot of one row)
+    // the sweep blocks of these rows, A_ij = c_m K_ij + c_b K_b,ij I as its rows
     for (int i = begin; i < end; ++i) {
-      for (int k = model.pattern.diag[i] + 1; k < model.pattern.row_start[i + 1]; ++k) {
-        const int b = model.pattern.block[k];
-        const double* kd = state.stiffness_blocks[b].data();
-        double* sd = state.sweep_blocks[b].data();
-        const double kb = bending ? state.bending_coeff * model.block_bending[b] : 0.0;
-        Store(sd, cm * Load(kd) + V4{kb, 0.0, 0.0, 0.0});
-        Store(sd + 4, cm * Load(kd + 4) + V4{0.0, kb, 0.0, 0.0});
-        Store(sd + 8, cm * Load(kd + 8) + V4{0.0, 0.0, kb, 0.0});
-      }
+      FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_forward);
+      FillSweepBlocks(model.split.backward, i, state, cm, bending, state.sweep_backward);
     }
     for (int i = begin; i < end; ++i) {
       const double diagonal_add = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);

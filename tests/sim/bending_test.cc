@@ -65,38 +65,6 @@ TEST(BendingHessian, IsSymmetricPositiveSemidefiniteWithOnlyAffineNullModes) {
 }
 
 // a sheet rolled onto a cylinder about the weft axis: E = ½ B1 κ² A
-// The SSOR sweeps read K_b in two pieces (Model::block_bending, folded into the membrane blocks,
-// and Model::sweep_bending, the rest): together they hold every off-diagonal entry once, and
-// the second piece none inside the membrane pattern
-TEST(BendingHessian, TheSweepsSplitKeepsEveryOffDiagonalEntryOnce) {
-  const Model m = testing::CompileOrDie(testing::GridScene(0.2, 0.2, 9, 8, testing::ClothMaterial(true)));
-  const int n = m.num_vertices;
-  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(n, n), split = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    for (int s = m.bending.row_start[i]; s < m.bending.row_start[i + 1]; ++s) {
-      if (m.bending.col[s] != i) full(i, m.bending.col[s]) = m.bending.value[s];
-    }
-    // the upper membrane slots of row i hold the stored blocks (i, j), j > i
-    for (int k = m.pattern.diag[i] + 1; k < m.pattern.row_start[i + 1]; ++k) {
-      const int j = m.pattern.col[k];
-      split(i, j) = split(j, i) = m.block_bending[m.pattern.block[k]];
-    }
-    const ScalarCsr& rest = m.sweep_bending;
-    for (int s = rest.row_start[i]; s < rest.row_start[i + 1]; ++s) {
-      const int j = rest.col[s];
-      EXPECT_NE(j, i);
-      EXPECT_EQ(split(i, j), 0.0) << "(" << i << ", " << j << ") in both pieces";
-      split(i, j) += rest.value[s];
-      EXPECT_EQ(s < rest.lower_end[i], j < i);
-      EXPECT_EQ(s >= rest.upper_begin[i], j > i);
-    }
-  }
-  EXPECT_GT(m.sweep_bending.col.size(), 0u);
-  // a folded entry serves both (i, j) and (j, i) with the upper one's value: K_b = D' W D is
-  // symmetric up to the round-off of its sums (they differ by up to 2.8e-17 N/m here)
-  EXPECT_LT((full - split).cwiseAbs().maxCoeff(), 1e-14 * full.cwiseAbs().maxCoeff());
-}
-
 TEST(Bending, CylindricalBendGivesTheRigidityTimesCurvatureSquared) {
   for (bool along_warp : {true, false}) {
     Material mat = testing::ClothMaterial();

@@ -102,9 +102,82 @@ TEST(Threads, OneThreadSweepsInTheTwoThreadOrder) {
   EXPECT_LT(one.split.part0_end, one.num_vertices);  // split, though one thread runs it
   EXPECT_EQ(one.split.part0_end, two.split.part0_end);
   EXPECT_EQ(one.split.part1_begin, two.split.part1_begin);
-  EXPECT_TRUE(one.split.earlier == two.split.earlier);
-  EXPECT_TRUE(one.split.later == two.split.later);
+  EXPECT_TRUE(one.split.forward == two.split.forward);
+  EXPECT_TRUE(one.split.backward == two.split.backward);
   EXPECT_EQ(one.split.triangles, two.split.triangles);
+}
+
+// The sweeps' two streams (Model::split.forward, backward) together hold every off-diagonal
+// entry of A's pattern once, in the row it belongs to: each membrane slot with its stored block
+// and K_b's value there, each bending entry outside the membrane pattern with its value. The
+// forward stream holds the columns the forward sweep visits before the row (part 0 ascending,
+// part 1 descending, then the separator ascending), the backward stream the others, none couples
+// part 0 with part 1, and each stream lays its rows out in its sweep's order.
+TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
+  const Model m = testing::CompileOrDie(testing::GridScene(0.2, 0.2, 25, 24, testing::ClothMaterial(true)));
+  const ThreadSplit& split = m.split;
+  const int n = m.num_vertices;
+  ASSERT_LT(split.part0_end, split.part1_begin);  // a separator
+  std::vector<int> position(n);  // in the forward sweep's order
+  int next = 0;
+  for (int v = 0; v < split.part0_end; ++v) position[v] = next++;
+  for (int v = n - 1; v >= split.part1_begin; --v) position[v] = next++;
+  for (int v = split.part0_end; v < split.part1_begin; ++v) position[v] = next++;
+  auto part = [&](int v) { return v < split.part0_end ? 0 : v >= split.part1_begin ? 1 : 2; };
+
+  Eigen::MatrixXd bending = Eigen::MatrixXd::Zero(n, n), seen = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXi block = Eigen::MatrixXi::Constant(n, n, -1);
+  for (int i = 0; i < n; ++i) {
+    for (int s = m.bending.row_start[i]; s < m.bending.row_start[i + 1]; ++s) {
+      if (m.bending.col[s] != i) bending(i, m.bending.col[s]) = m.bending.value[s];
+    }
+    for (int k = m.pattern.row_start[i]; k < m.pattern.row_start[i + 1]; ++k) block(i, m.pattern.col[k]) = m.pattern.block[k];
+  }
+  Eigen::MatrixXd streamed = Eigen::MatrixXd::Zero(n, n);
+  int bending_outside = 0;
+  for (const bool forward : {true, false}) {
+    const SweepStream& st = forward ? split.forward : split.backward;
+    std::vector<int> by_order(n);
+    for (int v = 0; v < n; ++v) by_order[forward ? position[v] : n - 1 - position[v]] = v;
+    int block_at = 0, bending_at = 0;
+    for (int i : by_order) {
+      const SweepRow& r = st.rows[i];
+      EXPECT_EQ(r.block_begin, block_at) << "row " << i << " out of its sweep's order";
+      EXPECT_EQ(r.bending_begin, bending_at) << "row " << i << " out of its sweep's order";
+      block_at = r.block_end, bending_at = r.bending_end;
+      auto check = [&](int j) {
+        EXPECT_NE(j, i);
+        EXPECT_FALSE(part(i) + part(j) == 1) << "(" << i << ", " << j << ") couples the parts";
+        EXPECT_EQ(position[j] < position[i], forward) << "(" << i << ", " << j << ") in the wrong sweep";
+        EXPECT_EQ(seen(i, j), 0.0) << "(" << i << ", " << j << ") twice";
+        seen(i, j) = 1.0;
+      };
+      for (int k = r.block_begin; k < r.block_end; ++k) {
+        const int j = st.block_col[k] / 4;
+        check(j);
+        EXPECT_EQ(st.block_source[k], block(i, j));
+        streamed(i, j) = st.block_bending[k];
+      }
+      for (int k = r.bending_begin; k < r.bending_end; ++k) {
+        const int j = st.bending_col[k] / 4;
+        check(j);
+        EXPECT_EQ(block(i, j), -1) << "(" << i << ", " << j << ") is inside the membrane pattern";
+        streamed(i, j) = st.bending_value[k];
+        ++bending_outside;
+      }
+    }
+    EXPECT_EQ(block_at, static_cast<int>(st.block_col.size()));
+    EXPECT_EQ(bending_at, static_cast<int>(st.bending_col.size()));
+  }
+  EXPECT_GT(bending_outside, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const bool in_pattern = block(i, j) >= 0 || bending(i, j) != 0.0;
+      EXPECT_EQ(seen(i, j), in_pattern ? 1.0 : 0.0) << "(" << i << ", " << j << ")";
+    }
+  }
+  EXPECT_EQ((bending - streamed).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(Threads, ATinyMeshKeepsEverythingInPartZero) {

@@ -46,19 +46,29 @@ struct ScalarCsr {
   std::vector<int> col;        // (nnz)
   std::vector<double> value;   // (nnz)
   std::vector<double> diag;    // (n)
-  // row i's strictly lower part is [row_start[i], lower_end[i]), its strictly upper part
-  // [upper_begin[i], row_start[i + 1]) (columns are sorted), for the SSOR sweeps
-  std::vector<int> lower_end, upper_begin;  // (n)
 };
 
-// The slots one row of an SSOR sweep sums over: the membrane slots whose blocks are stored
-// transposed (left of the diagonal), those stored as they are (right of it), and up to two
-// ranges of bending slots. Empty ranges have begin == end.
-struct SweepSlots {
-  int transposed_begin = 0, transposed_end = 0;
-  int plain_begin = 0, plain_end = 0;
-  int bending_begin[2] = {0, 0}, bending_end[2] = {0, 0};
-  bool operator==(const SweepSlots&) const = default;
+// One row of an SSOR sweep in its SweepStream: the membrane slots [block_begin, block_end) and
+// the bending entries outside the membrane pattern [bending_begin, bending_end).
+struct SweepRow {
+  int block_begin = 0, block_end = 0;
+  int bending_begin = 0, bending_end = 0;
+  bool operator==(const SweepRow&) const = default;
+};
+
+// What one direction of the SSOR sweeps sums over: for the forward sweep, the columns of each
+// row that it visits before the row; for the backward sweep, those it visits after it. The
+// entries are laid out in the order that sweep visits the rows, so it reads them front to back,
+// each slot's block (State::sweep_forward, sweep_backward) at the slot's own index: no index of
+// a shared block to chase, and every block in the same (row) form.
+struct SweepStream {
+  std::vector<SweepRow> rows;          // (nv), by vertex
+  std::vector<int> block_col;          // 4 x the slot's column: its offset in a packed vector
+  std::vector<int> block_source;       // the slot's stored membrane block (BlockPattern::block)
+  std::vector<double> block_bending;   // K_b(i, j) of the slot, added to its block's diagonal
+  std::vector<int> bending_col;        // 4 x the column of each bending entry
+  std::vector<double> bending_value;   // K_b(i, j)
+  bool operator==(const SweepStream&) const = default;
 };
 
 // Four triangles of the force loop, one per lane of the solver's 4-wide registers, with the
@@ -84,10 +94,10 @@ struct ThreadSplit {
   // threads, or interleaved row by row on one), and then the separator (a few grid rows).
   int part0_end = 0;
   int part1_begin = 0;
-  // Per vertex, the slots of the rows the forward sweep visits before it (`earlier`: for part 0
-  // its lower part, for part 1 its upper part, for a separator row its lower part and its
-  // columns in part 1) and those it visits after it (`later`, what the backward sweep sums).
-  std::vector<SweepSlots> earlier, later;
+  // The forward sweep's and the backward sweep's rows. Earlier than a row of part 0 are its
+  // columns below it, of part 1 those above it, of a separator row its columns in the two parts
+  // and in the separator below it.
+  SweepStream forward, backward;
   // The force loop: the triangles with every vertex below vertex_half (part 0), those with
   // every vertex at or above it (part 1), then those that straddle it (after both, on one
   // thread). Part 0 and part 1 write disjoint force rows and stiffness blocks.
@@ -136,13 +146,6 @@ struct Model {
   // Bending: the constant Hessian K_b of the quadratic bending energy ½ x' (K_b ⊗ I3) x,
   // in N/m. Empty (no rows) when the scene has no bending.
   ScalarCsr bending;
-  // K_b split for the SSOR sweeps: the value at each stored membrane block's (i, j) (0 where
-  // there is none, and for the diagonal blocks), which the sweeps add to that block, and the
-  // entries outside the membrane pattern (the bending stencil's second ring), which they apply
-  // on their own (diag unused). Both empty without bending.
-  std::vector<double> block_bending;  // (pattern.num_stored)
-  ScalarCsr sweep_bending;
-
   ThreadSplit split;
 
   std::vector<FingerSpec> fingers;     // fingertip spheres (empty: no contact code runs)
