@@ -64,6 +64,17 @@ FABRIC_INLINE V4 Max(V4 a, V4 b) noexcept { return V4(_mm_max_pd(a.lo, b.lo), _m
 FABRIC_INLINE V4 Min(V4 a, V4 b) noexcept { return V4(_mm_min_pd(a.lo, b.lo), _mm_min_pd(a.hi, b.hi)); }
 #endif
 
+// a * b + c in one rounding where the machine has FMA. (GCC's tuning for AMD cores keeps a sum
+// that runs through a loop as separate multiplies and adds, to keep the adds' shorter latency
+// on its chain; the sweeps' bending sums want the fewer instructions.)
+FABRIC_INLINE V4 MultiplyAdd(V4 a, V4 b, V4 c) noexcept {
+#if defined(__FMA__)
+  return _mm256_fmadd_pd(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
 // Loads and stores through a vector type of double's alignment and alias set. (A memcpy is
 // a character access to the compiler: it may alias anything, so after each store the sweeps
 // reloaded every pointer and index they held, from the stack.)

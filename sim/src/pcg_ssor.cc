@@ -84,7 +84,9 @@ FABRIC_INLINE V4 RowSum(const StreamView& s, double bending_coeff, int i, const 
   V4 sum = Sums(c0, c1, c2);
   if constexpr (kBending) {
     V4 bending = {};
-    for (int k = r.bending_begin; k < r.bending_end; ++k) bending += s.bending_value[k] * Load(x + s.bending_col[k]);
+    for (int k = r.bending_begin; k < r.bending_end; ++k) {
+      bending = MultiplyAdd(Splat(s.bending_value[k]), Load(x + s.bending_col[k]), bending);
+    }
     sum += bending_coeff * bending;
   }
   return sum;
@@ -205,6 +207,38 @@ void ForwardSweep(const Model& model, const State& state, const Packed& src, Pac
   } else {
     SweepsOf<false, false, false>(model, state, v);
   }
+}
+
+// out = S (b - A x), with x packed into scratch first: A's off-diagonal blocks are the sweeps'
+// (just made by BuildSsor, so still in cache, and without a block index to chase), its
+// diagonal block c_m K_ii + (m_i + c_b K_b,ii) I
+void Residual(const Model& model, const State& state, const Eigen::VectorXd& x, Packed& scratch,
+              Packed& out) noexcept {
+  const int nv = model.num_vertices;
+  ParallelFor(state, nv, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) Store(scratch[i], Load3(x.data() + 3 * i));
+  });
+  const SweepView s = ViewOf(model, state);
+  const bool bending = model.components.bending;
+  const double* xp = scratch.data()->data();
+  ParallelFor(state, nv, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      const V4 xi = Load(scratch[i]);
+      const double diagonal = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
+      V4 ax = diagonal * xi + state.membrane_coeff * Times(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], xi);
+      if (bending) {
+        ax += RowSum<true>(s.forward, s.bending_coeff, i, xp) + RowSum<true>(s.backward, s.bending_coeff, i, xp);
+      } else {
+        ax += RowSum<false>(s.forward, 0.0, i, xp) + RowSum<false>(s.backward, 0.0, i, xp);
+      }
+      const V4 ri = Load3(state.rhs.data() + 3 * i) - ax;
+      if (state.filter[i] == FilterKind::kFree) {
+        Store(out[i], ri);
+      } else {
+        out[i] = Pack(Filtered(state, i, Unpack(ri)));
+      }
+    }
+  });
 }
 
 // x' G x
@@ -354,11 +388,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   ForwardSweep(model, state, t, r);
   const double delta0 = GNorm2(model, state, r);
   // r = S (b - A dv), r̃ = E⁻¹ r
-  ParallelFor(state, nv, [&](int begin, int end, int) {
-    for (int i = begin; i < end; ++i) {
-      t[i] = Pack(Filtered(state, i, state.rhs.segment<3>(3 * i) - SystemRow(model, state, dv, i)));
-    }
-  });
+  Residual(model, state, dv, p, t);
   ForwardSweep(model, state, t, r);
 
   SolveStats stats;
