@@ -104,6 +104,15 @@ double BendingEntry(const ScalarCsr& k, int i, int j) {
   return it != end && *it == j ? k.value[it - k.col.begin()] : 0.0;
 }
 
+// The slot of (i, j) in row i of the forward stream
+int ForwardSlot(const SweepStream& forward, int i, int j) {
+  const SweepRow& r = forward.rows[i];
+  for (int k = r.block_begin; k < r.block_end; ++k) {
+    if (forward.block_col[k] == 4 * j) return k;
+  }
+  return -1;  // not reached: the pattern is symmetric, so (j, i) of a backward (i, j) is forward
+}
+
 // The rank of each vertex in the forward sweep: part 0 ascending, part 1 descending, then the
 // separator ascending. Part 0 and part 1 share no block, so their ranks are never compared.
 std::vector<int> ForwardRanks(int nv, const ThreadSplit& split) {
@@ -157,8 +166,12 @@ void MakeSweepStreams(const Model& m, ThreadSplit& split) {
       row.block_begin = static_cast<int>(stream.block_col.size());
       for (const auto& [j, k] : blocks) {
         stream.block_col.push_back(4 * j);
-        stream.block_source.push_back(p.block[k]);
-        stream.block_bending.push_back(bending ? BendingEntry(m.bending, i, j) : 0.0);
+        if (forward) {
+          stream.block_source.push_back(p.block[k]);
+          stream.block_bending.push_back(bending ? BendingEntry(m.bending, i, j) : 0.0);
+        } else {
+          stream.block_mirror.push_back(ForwardSlot(split.forward, j, i));
+        }
       }
       row.block_end = static_cast<int>(stream.block_col.size());
       row.bending_begin = static_cast<int>(stream.bending_col.size());

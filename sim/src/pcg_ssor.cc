@@ -44,50 +44,61 @@ using Packed = std::vector<Packed3>;
 struct StreamView {
   const SweepRow* rows;
   const int* block_col;
-  const PackedBlock* blocks;  // State::sweep_forward or sweep_backward
+  const int* block_mirror;  // backward only
   const int* bending_col;
   const double* bending_value;
 };
 struct SweepView {
   StreamView forward, backward;
+  const PackedBlock* blocks;   // State::sweep_blocks
   const PackedBlock* precond;  // P_i
   const PackedBlock* g;        // G_i
   double bending_coeff;
 };
 
-StreamView StreamOf(const SweepStream& stream, const std::vector<PackedBlock>& blocks) noexcept {
-  return StreamView{stream.rows.data(), stream.block_col.data(), blocks.data(), stream.bending_col.data(),
-                    stream.bending_value.data()};
+StreamView StreamOf(const SweepStream& stream) noexcept {
+  return StreamView{stream.rows.data(), stream.block_col.data(), stream.block_mirror.data(),
+                    stream.bending_col.data(), stream.bending_value.data()};
 }
 
 SweepView ViewOf(const Model& model, const State& state) noexcept {
-  return SweepView{StreamOf(model.split.forward, state.sweep_forward),
-                   StreamOf(model.split.backward, state.sweep_backward), state.ssor_precond.data(),
-                   state.ssor_diag.data(), state.bending_coeff};
+  return SweepView{StreamOf(model.split.forward), StreamOf(model.split.backward), state.sweep_blocks.data(),
+                   state.ssor_precond.data(), state.ssor_diag.data(), state.bending_coeff};
 }
 
-// Σ A_ij x_j over a row of a stream: its blocks (c_m K_ij with the bending entries of the
-// membrane pattern folded in), each stored as its rows, A_ij x = (a0·x, a1·x, a2·x), summed
-// lane by lane and reduced once; then c_b Σ K_b,ij x_j over its bending entries outside the
+// Σ A_ij x_j over row i of a stream: its blocks (c_m K_ij with the bending entries of the
+// membrane pattern folded in), then c_b Σ K_b,ij x_j over its bending entries outside the
 // membrane pattern. x is a packed vector (four doubles a vertex), the columns offsets into it.
-template <bool kBending>
-FABRIC_INLINE V4 RowSum(const StreamView& s, double bending_coeff, int i, const double* x) noexcept {
+// A forward block is stored as its rows, A_ij x = (a0·x, a1·x, a2·x), summed lane by lane and
+// reduced once; a backward one is the forward block of (j, i), whose rows are A_ij's columns,
+// A_ij x = Σ_c x_c a_c.
+template <bool kBending, bool kBackward>
+FABRIC_INLINE V4 RowSum(const SweepView& v, int i, const double* x) noexcept {
+  const StreamView& s = kBackward ? v.backward : v.forward;
   const SweepRow r = s.rows[i];
   V4 c0 = {}, c1 = {}, c2 = {};
   for (int k = r.block_begin; k < r.block_end; ++k) {
-    const double* a = s.blocks[k].data();
-    const V4 xj = Load(x + s.block_col[k]);
-    c0 += Load(a) * xj;
-    c1 += Load(a + 4) * xj;
-    c2 += Load(a + 8) * xj;
+    if constexpr (kBackward) {
+      const double* a = v.blocks[s.block_mirror[k]].data();
+      const double* xj = x + s.block_col[k];
+      c0 = MultiplyAdd(Load(a), Splat(xj[0]), c0);
+      c1 = MultiplyAdd(Load(a + 4), Splat(xj[1]), c1);
+      c2 = MultiplyAdd(Load(a + 8), Splat(xj[2]), c2);
+    } else {
+      const double* a = v.blocks[k].data();
+      const V4 xj = Load(x + s.block_col[k]);
+      c0 += Load(a) * xj;
+      c1 += Load(a + 4) * xj;
+      c2 += Load(a + 8) * xj;
+    }
   }
-  V4 sum = Sums(c0, c1, c2);
+  V4 sum = kBackward ? (c0 + c1) + c2 : Sums(c0, c1, c2);
   if constexpr (kBending) {
     V4 bending = {};
     for (int k = r.bending_begin; k < r.bending_end; ++k) {
       bending = MultiplyAdd(Splat(s.bending_value[k]), Load(x + s.bending_col[k]), bending);
     }
-    sum += bending_coeff * bending;
+    sum += v.bending_coeff * bending;
   }
   return sum;
 }
@@ -109,7 +120,7 @@ template <bool kBending, bool kIteration>
 FABRIC_INLINE void ForwardRow(const SweepView& s, const SweepVectors& v, V4& dot, int i) noexcept {
   V4 w = Load(v.src[i]);
   if constexpr (kIteration) w -= Times(s.g[i], Load(v.t[i]));
-  const V4 ui = Times(s.precond[i], w - RowSum<kBending>(s.forward, s.bending_coeff, i, v.u->data()));
+  const V4 ui = Times(s.precond[i], w - RowSum<kBending, false>(s, i, v.u->data()));
   Store(v.u[i], ui);
   if constexpr (kIteration) dot += Load(v.y[i]) * ui;
 }
@@ -123,7 +134,7 @@ FABRIC_INLINE void BackwardRow(const SweepView& s, const SweepVectors& v, V4& do
     pi = Load(v.z[i]) + v.beta * pi;
     Store(v.p[i], pi);
   }
-  const V4 ti = Times(s.precond[i], pi - RowSum<kBending>(s.backward, s.bending_coeff, i, v.t->data()));
+  const V4 ti = Times(s.precond[i], pi - RowSum<kBending, true>(s, i, v.t->data()));
   Store(v.t[i], ti);
   dot += pi * ti;
 }
@@ -227,9 +238,9 @@ void Residual(const Model& model, const State& state, const Eigen::VectorXd& x, 
       const double diagonal = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
       V4 ax = diagonal * xi + state.membrane_coeff * Times(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], xi);
       if (bending) {
-        ax += RowSum<true>(s.forward, s.bending_coeff, i, xp) + RowSum<true>(s.backward, s.bending_coeff, i, xp);
+        ax += RowSum<true, false>(s, i, xp) + RowSum<true, true>(s, i, xp);
       } else {
-        ax += RowSum<false>(s.forward, 0.0, i, xp) + RowSum<false>(s.backward, 0.0, i, xp);
+        ax += RowSum<false, false>(s, i, xp) + RowSum<false, true>(s, i, xp);
       }
       const V4 ri = Load3(state.rhs.data() + 3 * i) - ax;
       if (state.filter[i] == FilterKind::kFree) {
@@ -304,17 +315,17 @@ bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double o
   return true;
 }
 
-// The blocks of row i of a stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at data() + 4 r. The
+// The blocks of row i of the forward stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at data() + 4 r. The
 // stored block of (i, j) holds the columns of K_ij where i < j, so its rows are the transpose;
 // where i > j it holds those of K_ji, and the columns of K_ji are the rows of A_ij = K_jiᵀ.
-void FillSweepBlocks(const SweepStream& stream, int i, const State& state, double cm, bool bending,
+void FillSweepBlocks(const SweepStream& forward, int i, const State& state, double cm, bool bending,
                      std::vector<PackedBlock>& out) noexcept {
-  const SweepRow r = stream.rows[i];
+  const SweepRow r = forward.rows[i];
   for (int k = r.block_begin; k < r.block_end; ++k) {
-    const double* d = state.stiffness_blocks[stream.block_source[k]].data();
-    const double kb = bending ? state.bending_coeff * stream.block_bending[k] : 0.0;
+    const double* d = state.stiffness_blocks[forward.block_source[k]].data();
+    const double kb = bending ? state.bending_coeff * forward.block_bending[k] : 0.0;
     double* a = out[k].data();
-    if (4 * i < stream.block_col[k]) {
+    if (4 * i < forward.block_col[k]) {
       Store(a, cm * V4{d[0], d[4], d[8], 0.0} + V4{kb, 0.0, 0.0, 0.0});
       Store(a + 4, cm * V4{d[1], d[5], d[9], 0.0} + V4{0.0, kb, 0.0, 0.0});
       Store(a + 8, cm * V4{d[2], d[6], d[10], 0.0} + V4{0.0, 0.0, kb, 0.0});
@@ -337,8 +348,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
     // the sweep blocks of these rows, A_ij = c_m K_ij + c_b K_b,ij I as its rows
     for (int i = begin; i < end; ++i) {
-      FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_forward);
-      FillSweepBlocks(model.split.backward, i, state, cm, bending, state.sweep_backward);
+      FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_blocks);
     }
     for (int i = begin; i < end; ++i) {
       const double diagonal_add = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);

@@ -61,8 +61,7 @@ State MakeState(const Model& model) {
   } else {
     s.ssor_precond.assign(nv, PackedBlock::Zero());
     s.ssor_diag.assign(nv, PackedBlock::Zero());
-    s.sweep_forward.assign(model.split.forward.block_col.size(), PackedBlock::Zero());
-    s.sweep_backward.assign(model.split.backward.block_col.size(), PackedBlock::Zero());
+    s.sweep_blocks.assign(model.split.forward.block_col.size(), PackedBlock::Zero());
     for (auto* v : {&s.ssor_r, &s.ssor_p, &s.ssor_u, &s.ssor_t}) v->assign(nv, Packed3::Zero());
   }
   s.pcg_r = Eigen::VectorXd::Zero(n);

@@ -109,7 +109,8 @@ TEST(Threads, OneThreadSweepsInTheTwoThreadOrder) {
 
 // The sweeps' two streams (Model::split.forward, backward) together hold every off-diagonal
 // entry of A's pattern once, in the row it belongs to: each membrane slot with its stored block
-// and K_b's value there, each bending entry outside the membrane pattern with its value. The
+// and K_b's value there (a backward one through the forward slot of its mirror), each bending
+// entry outside the membrane pattern with its value. The
 // forward stream holds the columns the forward sweep visits before the row (part 0 ascending,
 // part 1 descending, then the separator ascending), the backward stream the others, none couples
 // part 0 with part 1, and each stream lays its rows out in its sweep's order.
@@ -155,8 +156,17 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
       for (int k = r.block_begin; k < r.block_end; ++k) {
         const int j = st.block_col[k] / 4;
         check(j);
-        EXPECT_EQ(st.block_source[k], block(i, j));
-        streamed(i, j) = st.block_bending[k];
+        if (forward) {
+          EXPECT_EQ(st.block_source[k], block(i, j));
+          streamed(i, j) = st.block_bending[k];
+          continue;
+        }
+        // the backward block of (i, j) is the forward one of (j, i)
+        const int f = st.block_mirror[k];
+        const SweepRow& fr = split.forward.rows[j];
+        ASSERT_TRUE(f >= fr.block_begin && f < fr.block_end) << "(" << i << ", " << j << ")";
+        EXPECT_EQ(split.forward.block_col[f], 4 * i);
+        streamed(i, j) = split.forward.block_bending[f];
       }
       for (int k = r.bending_begin; k < r.bending_end; ++k) {
         const int j = st.bending_col[k] / 4;
@@ -170,6 +180,8 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
     EXPECT_EQ(bending_at, static_cast<int>(st.bending_col.size()));
   }
   EXPECT_GT(bending_outside, 0);
+  EXPECT_TRUE(split.forward.block_mirror.empty());
+  EXPECT_TRUE(split.backward.block_source.empty() && split.backward.block_bending.empty());
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       if (i == j) continue;
@@ -177,7 +189,9 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
       EXPECT_EQ(seen(i, j), in_pattern ? 1.0 : 0.0) << "(" << i << ", " << j << ")";
     }
   }
-  EXPECT_EQ((bending - streamed).cwiseAbs().maxCoeff(), 0.0);
+  // a backward entry inside the membrane pattern has K_b(j, i): K_b = D' W D is symmetric up to
+  // the round-off of its sums (they differ by up to 2.8e-17 N/m on the 9 x 8 grid)
+  EXPECT_LT((bending - streamed).cwiseAbs().maxCoeff(), 1e-14 * bending.cwiseAbs().maxCoeff());
 }
 
 TEST(Threads, ATinyMeshKeepsEverythingInPartZero) {

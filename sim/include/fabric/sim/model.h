@@ -58,14 +58,18 @@ struct SweepRow {
 
 // What one direction of the SSOR sweeps sums over: for the forward sweep, the columns of each
 // row that it visits before the row; for the backward sweep, those it visits after it. The
-// entries are laid out in the order that sweep visits the rows, so it reads them front to back,
-// each slot's block (State::sweep_forward, sweep_backward) at the slot's own index: no index of
-// a shared block to chase, and every block in the same (row) form.
+// entries are laid out in the order that sweep visits the rows, so it reads them front to back.
+// Each off-diagonal block is stored once (State::sweep_blocks), as its rows, at its slot in the
+// forward stream; the backward stream reads the block of (i, j) as the columns of the forward
+// one of (j, i), A_ij = A_jiᵀ.
 struct SweepStream {
   std::vector<SweepRow> rows;          // (nv), by vertex
   std::vector<int> block_col;          // 4 x the slot's column: its offset in a packed vector
-  std::vector<int> block_source;       // the slot's stored membrane block (BlockPattern::block)
-  std::vector<double> block_bending;   // K_b(i, j) of the slot, added to its block's diagonal
+  // forward stream only: the slot's stored membrane block (BlockPattern::block), and K_b(i, j),
+  // added to its block's diagonal
+  std::vector<int> block_source;
+  std::vector<double> block_bending;
+  std::vector<int> block_mirror;       // backward stream only: the forward slot of (j, i)
   std::vector<int> bending_col;        // 4 x the column of each bending entry
   std::vector<double> bending_value;   // K_b(i, j)
   bool operator==(const SweepStream&) const = default;

@@ -124,9 +124,9 @@ struct State {
   // P_i = ω D̂_i⁻¹ S_i and G_i = ((2 - ω) / ω) S_i A_ii S_i per vertex, and the PCG's vectors
   std::vector<PackedBlock> ssor_precond, ssor_diag;  // (nv)
   // the off-diagonal blocks of A the sweeps read, A_ij = c_m K_ij + c_b K_b,ij I (the bending
-  // entries inside the membrane pattern folded in), one per slot of the model's forward and
-  // backward SweepStream, each as its three rows (row r at data() + 4 r), made by BuildSsor
-  std::vector<PackedBlock> sweep_forward, sweep_backward;
+  // entries inside the membrane pattern folded in), one per slot of the model's forward
+  // SweepStream, each as its three rows (row r at data() + 4 r), made by BuildSsor
+  std::vector<PackedBlock> sweep_blocks;
   std::vector<Packed3> ssor_r, ssor_p, ssor_u, ssor_t;  // (nv)
 
   // fingertips, one per model finger (all empty in a scene without fingers)
