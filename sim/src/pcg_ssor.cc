@@ -147,19 +147,28 @@ int PartSize(const Model& model, int part) noexcept {
 // recurrence (a row needs the row just before it), and two independent ones let the core work
 // on one while the other waits (on one thread, about 15 % off the PCG at 32², measured
 // against the parts one after the other).
+//
+// The rows add to a local sum, copied out once at the end: the caller's sums of the two parts
+// share a cache line, and the rows' stores through double pointers may alias a V4 in memory, so
+// adding to them row by row kept them in memory, and on two threads the line went back and forth
+// between the cores at every row.
 template <typename Row>
 FABRIC_INLINE void RunPart(int n, V4& dot, Row&& row) noexcept {
-  for (int k = 0; k < n; ++k) row(k, dot);
+  V4 sum = dot;
+  for (int k = 0; k < n; ++k) row(k, sum);
+  dot = sum;
 }
 template <typename Row0, typename Row1>
 FABRIC_INLINE void RunInterleaved(int n0, V4& dot0, Row0&& row0, int n1, V4& dot1, Row1&& row1) noexcept {
+  V4 sum0 = dot0, sum1 = dot1;
   const int both = std::min(n0, n1);
   for (int k = 0; k < both; ++k) {
-    row0(k, dot0);
-    row1(k, dot1);
+    row0(k, sum0);
+    row1(k, sum1);
   }
-  for (int k = both; k < n0; ++k) row0(k, dot0);
-  for (int k = both; k < n1; ++k) row1(k, dot1);
+  for (int k = both; k < n0; ++k) row0(k, sum0);
+  for (int k = both; k < n1; ++k) row1(k, sum1);
+  dot0 = sum0, dot1 = sum1;
 }
 
 // The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
