@@ -156,9 +156,9 @@ void MakeSweepStreams(const Model& m, ThreadSplit& split) {
       for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) {
         if (wanted(p.col[k])) blocks.emplace_back(p.col[k], k);
       }
-      for (int k = bending ? m.bending.row_start[i] : 0; k < (bending ? m.bending.row_start[i + 1] : 0); ++k) {
+      for (int k = bending ? m.bending.row_start[i] : 0, end = bending ? m.bending.row_start[i + 1] : 0; k < end; ++k) {
         const int j = m.bending.col[k];
-        if (wanted(j) && m.bending.value[k] != 0.0 && FindSlot(p, i, j) < 0) bends.emplace_back(j, k);
+        if (wanted(j) && FindSlot(p, i, j) < 0) bends.emplace_back(j, k);
       }
       by_visit(blocks, forward);
       by_visit(bends, forward);

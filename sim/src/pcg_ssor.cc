@@ -245,7 +245,8 @@ void Residual(const Model& model, const State& state, const Eigen::VectorXd& x, 
     for (int i = begin; i < end; ++i) {
       const V4 xi = Load(scratch[i]);
       const double diagonal = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
-      V4 ax = diagonal * xi + state.membrane_coeff * Times(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], xi);
+      const PackedBlock& kii = state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
+      V4 ax = diagonal * xi + state.membrane_coeff * Times(kii, xi);
       if (bending) {
         ax += RowSum<true, false>(s, i, xp) + RowSum<true, true>(s, i, xp);
       } else {
@@ -324,9 +325,10 @@ bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double o
   return true;
 }
 
-// The blocks of row i of the forward stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at data() + 4 r. The
-// stored block of (i, j) holds the columns of K_ij where i < j, so its rows are the transpose;
-// where i > j it holds those of K_ji, and the columns of K_ji are the rows of A_ij = K_jiᵀ.
+// The blocks of row i of the forward stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at
+// data() + 4 r. The stored block of (i, j) holds the columns of K_ij where i < j, so its rows are
+// the transpose; where i > j it holds those of K_ji, and the columns of K_ji are the rows of
+// A_ij = K_jiᵀ.
 void FillSweepBlocks(const SweepStream& forward, int i, const State& state, double cm, bool bending,
                      std::vector<PackedBlock>& out) noexcept {
   const SweepRow r = forward.rows[i];

@@ -132,7 +132,9 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
     for (int s = m.bending.row_start[i]; s < m.bending.row_start[i + 1]; ++s) {
       if (m.bending.col[s] != i) bending(i, m.bending.col[s]) = m.bending.value[s];
     }
-    for (int k = m.pattern.row_start[i]; k < m.pattern.row_start[i + 1]; ++k) block(i, m.pattern.col[k]) = m.pattern.block[k];
+    for (int k = m.pattern.row_start[i]; k < m.pattern.row_start[i + 1]; ++k) {
+      block(i, m.pattern.col[k]) = m.pattern.block[k];
+    }
   }
   Eigen::MatrixXd streamed = Eigen::MatrixXd::Zero(n, n);
   int bending_outside = 0;
