@@ -135,13 +135,9 @@ inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {
   return b;
 }
 
-// B x, from B's columns
-FABRIC_INLINE V4 Times(const PackedBlock& b, V4 x) noexcept {
-  const double* c = b.data();
-  return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
-}
-// the same with x's three coordinates read from memory
-FABRIC_INLINE V4 Times(const PackedBlock& b, const double* x) noexcept {
+// B x, from B's columns; x a V4, or a pointer to its three coordinates in memory
+template <typename X>
+FABRIC_INLINE V4 Times(const PackedBlock& b, const X& x) noexcept {
   const double* c = b.data();
   return (Load(c) * x[0] + Load(c + 4) * x[1]) + Load(c + 8) * x[2];
 }

@@ -244,9 +244,8 @@ void Residual(const Model& model, const State& state, const Eigen::VectorXd& x, 
   ParallelFor(state, nv, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
       const V4 xi = Load(scratch[i]);
-      const double diagonal = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
       const PackedBlock& kii = state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
-      V4 ax = diagonal * xi + state.membrane_coeff * Times(kii, xi);
+      V4 ax = DiagonalAdd(model, state, i) * xi + state.membrane_coeff * Times(kii, xi);
       if (bending) {
         ax += RowSum<true, false>(s, i, xp) + RowSum<true, true>(s, i, xp);
       } else {
@@ -362,7 +361,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
       FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_blocks);
     }
     for (int i = begin; i < end; ++i) {
-      const double diagonal_add = model.mass[i] + (bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
+      const double diagonal_add = DiagonalAdd(model, state, i);
       if (state.filter[i] == FilterKind::kFree) {
         if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], cm, diagonal_add, omega,
                           g_scale, state.ssor_precond[i], state.ssor_diag[i])) {

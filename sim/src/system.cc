@@ -108,8 +108,7 @@ bool BuildBlockJacobi(const Model& model, State& state) noexcept {
   bool ok = true;
   for (int i = 0; i < model.num_vertices; ++i) {
     Eigen::Matrix3d d = state.membrane_coeff * MembraneDiagonal(model, state, i);
-    d.diagonal().array() += model.mass[i];
-    if (model.components.bending) d.diagonal().array() += state.bending_coeff * model.bending.diag[i];
+    d.diagonal().array() += DiagonalAdd(model, state, i);
     // the diagonal block of an SPD matrix is SPD: its determinant and leading minors are positive
     const double det = d.determinant();
     if (!(det > 0.0) || !(d(0, 0) > 0.0)) {

@@ -104,6 +104,10 @@ inline Eigen::Vector3d BendingRow(const ScalarCsr& kb, const Eigen::VectorXd& x,
 inline Eigen::Matrix3d MembraneDiagonal(const Model& model, const State& state, int i) noexcept {
   return state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]].topRows<3>();
 }
+// The scalar part of A's diagonal block of vertex i, A_ii = c_m K_ii + (m_i + c_b K_b,ii) I
+inline double DiagonalAdd(const Model& model, const State& state, int i) noexcept {
+  return model.mass[i] + (model.components.bending ? state.bending_coeff * model.bending.diag[i] : 0.0);
+}
 
 // S of one vertex as a matrix
 inline Eigen::Matrix3d FilterMatrix(const State& state, int i) noexcept {
