@@ -48,7 +48,7 @@ SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, lo
                      const std::function<void(long)>& progress) {
   SplitTimes t;
   sim::State scratch = state;  // allocated once; later assignments reuse its buffers
-  Eigen::VectorXd warm(state.dv.size());
+  Eigen::VectorXd warm(state.dv.size()), v0(state.v.size());
   for (long k = 0; k < warmup + steps; ++k) {
     sim::SetFingersFromPaths(model, state);
     // update, on a copy so the step itself starts from an untouched state
@@ -58,13 +58,15 @@ SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, lo
     const auto u1 = Clock::now();
     // the step
     sim::PredictVelocityChange(model, state, warm);
+    v0 = state.v;
     const auto s0 = Clock::now();
     const sim::StepStatus status = sim::Step(model, state);
     const auto s1 = Clock::now();
     if (k < warmup || sim::Rejected(status) || model.solver.linear_solver != sim::LinearSolverType::kPcg) continue;
-    // the step's solve, replayed from its warm start
+    // the step's solve, replayed from its warm start (b is made from v0 and state.impulse)
     scratch = state;
     scratch.dv = warm;
+    scratch.v = v0;
     const auto p0 = Clock::now();
     const sim::SolveStats replay = sim::internal::SolvePcg(model, scratch);
     const auto p1 = Clock::now();

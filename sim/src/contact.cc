@@ -368,7 +368,7 @@ int ReleasePullingContacts(const Model& model, State& state) noexcept {
   const int i = worst;
   state.filter[i] = FilterKind::kFree;
   state.z.segment<3>(3 * i).setZero();
-  state.rhs.segment<3>(3 * i) -= h * state.friction.segment<3>(3 * i);
+  state.impulse.segment<3>(3 * i) -= h * state.friction.segment<3>(3 * i);
   state.friction.segment<3>(3 * i).setZero();
   state.reaction.segment<3>(3 * i).setZero();
   state.contact[i] = VertexContact{};

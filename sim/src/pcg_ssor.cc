@@ -66,41 +66,51 @@ SweepView ViewOf(const Model& model, const State& state) noexcept {
                    state.ssor_precond.data(), state.ssor_diag.data(), state.bending_coeff};
 }
 
-// Σ A_ij x_j over row i of a stream: its blocks (c_m K_ij with the bending entries of the
-// membrane pattern folded in), then c_b Σ K_b,ij x_j over its bending entries outside the
-// membrane pattern. x is a packed vector (four doubles a vertex), the columns offsets into it.
-// A forward block is stored as its rows, A_ij x = (a0·x, a1·x, a2·x), summed lane by lane and
-// reduced once; a backward one is the forward block of (j, i), whose rows are A_ij's columns,
-// A_ij x = Σ_c x_c a_c.
-template <bool kBending, bool kBackward>
-FABRIC_INLINE V4 RowSum(const SweepView& v, int i, const double* x) noexcept {
+// Σ A_ij x_j over row i of a stream, for kN vectors x at once (the blocks are loaded once for
+// all of them): its blocks (c_m K_ij with the bending entries of the membrane pattern folded
+// in), then c_b Σ K_b,ij x_j over its bending entries outside the membrane pattern. Each x is a
+// packed vector (four doubles a vertex), the columns offsets into it. A forward block is stored
+// as its rows, A_ij x = (a0·x, a1·x, a2·x), summed lane by lane and reduced once; a backward
+// one is the forward block of (j, i), whose rows are A_ij's columns, A_ij x = Σ_c x_c a_c.
+template <bool kBending, bool kBackward, int kN>
+FABRIC_INLINE void RowSums(const SweepView& v, int i, const double* const (&x)[kN], V4 (&sum)[kN]) noexcept {
   const StreamView& s = kBackward ? v.backward : v.forward;
   const SweepRow r = s.rows[i];
-  V4 c0 = {}, c1 = {}, c2 = {};
+  V4 c0[kN] = {}, c1[kN] = {}, c2[kN] = {};
   for (int k = r.block_begin; k < r.block_end; ++k) {
     if constexpr (kBackward) {
       const double* a = v.blocks[s.block_mirror[k]].data();
-      const double* xj = x + s.block_col[k];
-      c0 = MultiplyAdd(Load(a), Splat(xj[0]), c0);
-      c1 = MultiplyAdd(Load(a + 4), Splat(xj[1]), c1);
-      c2 = MultiplyAdd(Load(a + 8), Splat(xj[2]), c2);
+      for (int n = 0; n < kN; ++n) {
+        const double* xj = x[n] + s.block_col[k];
+        c0[n] = MultiplyAdd(Load(a), Splat(xj[0]), c0[n]);
+        c1[n] = MultiplyAdd(Load(a + 4), Splat(xj[1]), c1[n]);
+        c2[n] = MultiplyAdd(Load(a + 8), Splat(xj[2]), c2[n]);
+      }
     } else {
       const double* a = v.blocks[k].data();
-      const V4 xj = Load(x + s.block_col[k]);
-      c0 += Load(a) * xj;
-      c1 += Load(a + 4) * xj;
-      c2 += Load(a + 8) * xj;
+      for (int n = 0; n < kN; ++n) {
+        const V4 xj = Load(x[n] + s.block_col[k]);
+        c0[n] += Load(a) * xj;
+        c1[n] += Load(a + 4) * xj;
+        c2[n] += Load(a + 8) * xj;
+      }
     }
   }
-  V4 sum = kBackward ? (c0 + c1) + c2 : Sums(c0, c1, c2);
+  for (int n = 0; n < kN; ++n) sum[n] = kBackward ? (c0[n] + c1[n]) + c2[n] : Sums(c0[n], c1[n], c2[n]);
   if constexpr (kBending) {
-    V4 bending = {};
+    V4 bending[kN] = {};
     for (int k = r.bending_begin; k < r.bending_end; ++k) {
-      bending = MultiplyAdd(Splat(s.bending_value[k]), Load(x + s.bending_col[k]), bending);
+      const V4 value = Splat(s.bending_value[k]);
+      for (int n = 0; n < kN; ++n) bending[n] = MultiplyAdd(value, Load(x[n] + s.bending_col[k]), bending[n]);
     }
-    sum += v.bending_coeff * bending;
+    for (int n = 0; n < kN; ++n) sum[n] += v.bending_coeff * bending[n];
   }
-  return sum;
+}
+template <bool kBending, bool kBackward>
+FABRIC_INLINE V4 RowSum(const SweepView& v, int i, const double* x) noexcept {
+  V4 sum[1];
+  RowSums<kBending, kBackward, 1>(v, i, {x}, sum);
+  return sum[0];
 }
 
 // The vectors of one call of the sweeps (see Sweeps)
@@ -112,12 +122,23 @@ struct SweepVectors {
   const Packed3* src;
   Packed3* u;
   const Packed3* y;
+  const Packed3* src2;  // a second forward sweep in the same pass, u2 = E⁻¹ src2 (kPair)
+  Packed3* u2;
 };
 
 // One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j) with w = src - G t in an
-// iteration (w = src otherwise); in an iteration it adds y_i ∘ u_i to dot, lane by lane
-template <bool kBending, bool kIteration>
+// iteration (w = src otherwise); in an iteration it adds y_i ∘ u_i to dot, lane by lane. kPair
+// (not in an iteration): the same row of u2 = E⁻¹ src2 too, with the blocks loaded once, and
+// its recurrence independent of u's, so the core overlaps the two.
+template <bool kBending, bool kIteration, bool kPair>
 FABRIC_INLINE void ForwardRow(const SweepView& s, const SweepVectors& v, V4& dot, int i) noexcept {
+  if constexpr (kPair) {
+    V4 sum[2];
+    RowSums<kBending, false, 2>(s, i, {v.u->data(), v.u2->data()}, sum);
+    Store(v.u[i], Times(s.precond[i], Load(v.src[i]) - sum[0]));
+    Store(v.u2[i], Times(s.precond[i], Load(v.src2[i]) - sum[1]));
+    return;
+  }
   V4 w = Load(v.src[i]);
   if constexpr (kIteration) w -= Times(s.g[i], Load(v.t[i]));
   const V4 ui = Times(s.precond[i], w - RowSum<kBending, false>(s, i, v.u->data()));
@@ -176,15 +197,15 @@ FABRIC_INLINE void RunInterleaved(int n0, V4& dot0, Row0&& row0, int n1, V4& dot
 // the backward sweep in the reverse order. u = E⁻¹ w over the whole cloth; in an iteration
 // (kIteration) the backward sweep t = E⁻ᵀ p runs first, part by part, and the call returns
 // p·t + y·u. kUpdate: p = z + β p row by row inside the backward sweep.
-template <bool kBending, bool kIteration, bool kUpdate>
+template <bool kBending, bool kIteration, bool kUpdate, bool kPair = false>
 double SweepsOf(const Model& model, const State& state, const SweepVectors& v) noexcept {
   const SweepView s = ViewOf(model, state);
   const ThreadSplit& split = model.split;
   const int nv = model.num_vertices, n0 = PartSize(model, 0), n1 = PartSize(model, 1);
   auto back0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, split.part0_end - 1 - k); };
   auto back1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, split.part1_begin + k); };
-  auto forward0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration>(s, v, dot, k); };
-  auto forward1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration>(s, v, dot, nv - 1 - k); };
+  auto forward0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration, kPair>(s, v, dot, k); };
+  auto forward1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration, kPair>(s, v, dot, nv - 1 - k); };
   V4 dot = {};
   if constexpr (kIteration) {
     for (int i = split.part1_begin - 1; i >= split.part0_end; --i) BackwardRow<kBending, kUpdate>(s, v, dot, i);
@@ -204,7 +225,7 @@ double SweepsOf(const Model& model, const State& state, const SweepVectors& v) n
     if constexpr (kIteration) RunInterleaved(n0, part_dot[0], back0, n1, part_dot[1], back1);
     RunInterleaved(n0, part_dot[0], forward0, n1, part_dot[1], forward1);
   }
-  for (int i = split.part0_end; i < split.part1_begin; ++i) ForwardRow<kBending, kIteration>(s, v, dot, i);
+  for (int i = split.part0_end; i < split.part1_begin; ++i) ForwardRow<kBending, kIteration, kPair>(s, v, dot, i);
   return Sum(part_dot[0]) + Sum(part_dot[1]) + Sum(dot);
 }
 
@@ -212,46 +233,62 @@ double SweepsOf(const Model& model, const State& state, const SweepVectors& v) n
 // u = E⁻¹ (p̃ - G t); returns p̃'t + p̃'u
 double IterationSweeps(const Model& model, const State& state, Packed& p, const Packed* z, double beta, Packed& t,
                        Packed& u) noexcept {
-  const SweepVectors v{p.data(), z ? z->data() : nullptr, beta, t.data(), p.data(), u.data(), p.data()};
+  const SweepVectors v{p.data(), z ? z->data() : nullptr, beta, t.data(), p.data(), u.data(), p.data(), nullptr, nullptr};
   if (model.components.bending) {
     return z ? SweepsOf<true, true, true>(model, state, v) : SweepsOf<true, true, false>(model, state, v);
   }
   return z ? SweepsOf<false, true, true>(model, state, v) : SweepsOf<false, true, false>(model, state, v);
 }
 
-// u = E⁻¹ src over the whole cloth
-void ForwardSweep(const Model& model, const State& state, const Packed& src, Packed& u) noexcept {
-  const SweepVectors v{nullptr, nullptr, 0.0, nullptr, src.data(), u.data(), nullptr};
+// u = E⁻¹ src and u2 = E⁻¹ src2 over the whole cloth, in one pass
+void ForwardSweeps(const Model& model, const State& state, const Packed& src, Packed& u, const Packed& src2,
+                   Packed& u2) noexcept {
+  const SweepVectors v{nullptr, nullptr, 0.0, nullptr, src.data(), u.data(), nullptr, src2.data(), u2.data()};
   if (model.components.bending) {
-    SweepsOf<true, false, false>(model, state, v);
+    SweepsOf<true, false, false, true>(model, state, v);
   } else {
-    SweepsOf<false, false, false>(model, state, v);
+    SweepsOf<false, false, false, true>(model, state, v);
   }
 }
 
-// out = S (b - A x), with x packed into scratch first: A's off-diagonal blocks are the sweeps'
-// (just made by BuildSsor, so still in cache, and without a block index to chase), its
-// diagonal block c_m K_ii + (m_i + c_b K_b,ii) I
-void Residual(const Model& model, const State& state, const Eigen::VectorXd& x, Packed& scratch,
-              Packed& out) noexcept {
+// The step's right-hand side and the residual of x, in one pass over A's rows:
+//   rhs = impulse - (A - M) v0, that is b = h (f0 + friction) - (h τ + h²) K v0 (the viscous
+//         and the implicit velocity terms, membrane and bending),
+//   out = S (rhs - A x),
+// with x and v0 packed into scratch_x and scratch_v first. A's off-diagonal blocks are the
+// sweeps' (just made by BuildSsor, so still in cache, and without a block index to chase), its
+// diagonal block c_m K_ii + (m_i + c_b K_b,ii) I.
+void RhsAndResidual(const Model& model, State& state, const Eigen::VectorXd& x, Packed& scratch_x,
+                    Packed& scratch_v, Packed& out) noexcept {
   const int nv = model.num_vertices;
   ParallelFor(state, nv, [&](int begin, int end, int) {
-    for (int i = begin; i < end; ++i) Store(scratch[i], Load3(x.data() + 3 * i));
+    for (int i = begin; i < end; ++i) {
+      Store(scratch_x[i], Load3(x.data() + 3 * i));
+      Store(scratch_v[i], Load3(state.v.data() + 3 * i));
+    }
   });
   const SweepView s = ViewOf(model, state);
   const bool bending = model.components.bending;
-  const double* xp = scratch.data()->data();
+  const double cm = state.membrane_coeff;
+  const double* const vectors[2] = {scratch_x.data()->data(), scratch_v.data()->data()};
   ParallelFor(state, nv, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
-      const V4 xi = Load(scratch[i]);
+      const V4 xi = Load(scratch_x[i]), vi = Load(scratch_v[i]);
       const PackedBlock& kii = state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
-      V4 ax = DiagonalAdd(model, state, i) * xi + state.membrane_coeff * Times(kii, xi);
+      V4 lower[2], upper[2];
       if (bending) {
-        ax += RowSum<true, false>(s, i, xp) + RowSum<true, true>(s, i, xp);
+        RowSums<true, false, 2>(s, i, vectors, lower);
+        RowSums<true, true, 2>(s, i, vectors, upper);
       } else {
-        ax += RowSum<false, false>(s, i, xp) + RowSum<false, true>(s, i, xp);
+        RowSums<false, false, 2>(s, i, vectors, lower);
+        RowSums<false, true, 2>(s, i, vectors, upper);
       }
-      const V4 ri = Load3(state.rhs.data() + 3 * i) - ax;
+      const double kb_ii = bending ? state.bending_coeff * model.bending.diag[i] : 0.0;
+      const V4 kv = kb_ii * vi + cm * Times(kii, vi) + (lower[1] + upper[1]);  // (A - M) v0
+      const V4 bi = Load3(state.impulse.data() + 3 * i) - kv;
+      Store3(state.rhs.data() + 3 * i, bi);
+      const V4 ax = model.mass[i] * xi + (kb_ii * xi + cm * Times(kii, xi)) + (lower[0] + upper[0]);
+      const V4 ri = bi - ax;
       if (state.filter[i] == FilterKind::kFree) {
         Store(out[i], ri);
       } else {
@@ -396,20 +433,20 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   Packed& t = state.ssor_t;  // E⁻ᵀ p̃, and scratch
   const int nv = model.num_vertices;
 
-  // prescribed part q = (I - S) z, and b' = S (b - A q), the residual of a zero guess
+  // the prescribed part q = (I - S) z;  dv = S dv_warm + q
   Eigen::VectorXd& q = state.pcg_q;
-  Eigen::VectorXd& b0 = state.pcg_s;
-  ZeroGuessResidual(model, state, q, b0);
-  // dv = S dv_warm + q
+  PrescribedChange(state, q);
   ApplyFilter(state, dv);
   dv += q;
-  // δ0 = b'' M⁻¹ b' through r̃ of the zero guess
-  for (int i = 0; i < nv; ++i) Store(t[i], Load3(b0.data() + 3 * i));
-  ForwardSweep(model, state, t, r);
-  const double delta0 = GNorm2(model, state, r);
-  // r = S (b - A dv), r̃ = E⁻¹ r
-  Residual(model, state, dv, p, t);
-  ForwardSweep(model, state, t, r);
+  // b = impulse - (A - M) v0, and r = S (b - A dv) into t
+  RhsAndResidual(model, state, dv, p, u, t);
+  // b' = S (b - A q), the residual of a zero guess, into p
+  Eigen::VectorXd& b0 = state.pcg_s;
+  ZeroGuessResidual(model, state, q, b0);
+  for (int i = 0; i < nv; ++i) Store(p[i], Load3(b0.data() + 3 * i));
+  // r̃ = E⁻¹ r, and r̃ of the zero guess into u: δ0 = b'' M⁻¹ b'
+  ForwardSweeps(model, state, t, r, p, u);
+  const double delta0 = GNorm2(model, state, u);
 
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));

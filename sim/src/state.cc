@@ -35,6 +35,7 @@ State MakeState(const Model& model) {
   s.dv = Eigen::VectorXd::Zero(n);
   s.dv_before = Eigen::VectorXd::Zero(n);
   s.force = Eigen::VectorXd::Zero(n);
+  s.impulse = Eigen::VectorXd::Zero(n);
   s.rhs = Eigen::VectorXd::Zero(n);
   s.reaction = Eigen::VectorXd::Zero(n);
   // the rest frame of each triangle is its material frame: R = [u v]

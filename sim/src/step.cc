@@ -31,7 +31,9 @@ void PredictVelocityChange(const Model& model, const State& state, Eigen::Vector
 
 namespace {
 
-bool AllFinite(const Eigen::VectorXd& v) noexcept { return v.allFinite(); }
+// x * 0 is 0 for a finite x and NaN for an infinite or NaN one, so the sum is 0 exactly when
+// every entry is finite; a vectorised sum, where Eigen's allFinite() tests entry by entry
+bool AllFinite(const Eigen::VectorXd& v) noexcept { return (v.array() * 0.0).sum() == 0.0; }
 
 // no cloth gains 1000 m/s in one step: a solve that says so has failed
 constexpr double kMaxVelocityChange = 1e3;
@@ -57,11 +59,19 @@ bool UsesCholmod(const Model& model, const State& state) noexcept {
 #endif
 }
 
-// Solves A dv = b under the filter with the solver the model asks for; dv holds the warm start.
+// True when the PCG with SSOR solves: it makes b itself, in its first pass over A's rows.
+bool UsesSsorPcg(const Model& model, const State& state) noexcept {
+  return !UsesCholmod(model, state) && model.solver.preconditioner == PreconditionerType::kSsor;
+}
+
+// Solves A dv = b under the filter with the solver the model asks for; dv holds the warm start,
+// state.impulse b's part without the velocity terms, which this completes into state.rhs.
 StepStatus Solve(const Model& model, State& state) noexcept {
   StepStatus status = StepStatus::kOk;
   const bool definite = internal::BuildPreconditioner(model, state);
-  if (!definite || !AllFinite(state.rhs)) {
+  if (definite && !UsesSsorPcg(model, state)) internal::CompleteRhs(model, state);
+  // b is finite when its parts are and K v0 did not overflow (checked after the solve)
+  if (!definite || !AllFinite(state.impulse) || !AllFinite(state.v)) {
     status = definite ? StepStatus::kNonFinite : StepStatus::kIndefinite;
 #if FABRIC_WITH_SUITESPARSE
   } else if (UsesCholmod(model, state)) {
@@ -82,6 +92,7 @@ StepStatus Solve(const Model& model, State& state) noexcept {
       status = StepStatus::kNotConverged;
     }
   }
+  if (definite && !AllFinite(state.rhs)) status = StepStatus::kNonFinite;
   return status;
 }
 
@@ -276,12 +287,10 @@ StepStatus Step(const Model& model, State& state) noexcept {
     e0_scale = std::abs(elastic0) + std::abs(gravitational) + std::abs(e0);
   }
   if (c.fingers) internal::ApplyFriction(model, state);
-  // b = h (f0 + h ∂f/∂x v0) with the viscous forces -τ K v folded in: -(h τ + h²) K v0
-  // and the viscous forces -τ K v0 added to the reported force
-  state.rhs = h * state.force;
-  internal::AddVelocityTerms(model, state);
-
-  if (c.fingers) state.rhs += h * state.friction;
+  // b = h (f0 + h ∂f/∂x v0) with the viscous forces -τ K v folded in: impulse - (h τ + h²) K v0,
+  // completed by Solve (the viscous force is not part of state.force)
+  state.impulse = h * state.force;
+  if (c.fingers) state.impulse += h * state.friction;
 
   // constraints: pins, then the fingertip contacts
   ResetFilterToPins(model, state);

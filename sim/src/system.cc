@@ -24,21 +24,14 @@ void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& 
   }
 }
 
-void AddVelocityTerms(const Model& model, State& state) noexcept {
-  const ScalarCsr& kb = model.bending;
+void CompleteRhs(const Model& model, State& state) noexcept {
   const bool bending = model.components.bending;
-  const double tau_m = model.components.membrane_damping ? model.material.damping.stretch : 0.0;
-  const double tau_b = model.components.bending_damping ? model.material.damping.bend : 0.0;
   const Eigen::VectorXd& v = state.v;
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
-      const Eigen::Vector3d km = MembraneRow(model, state, v, i);
-      state.rhs.segment<3>(3 * i) -= state.membrane_coeff * km;
-      state.force.segment<3>(3 * i) -= tau_m * km;
-      if (!bending) continue;
-      const Eigen::Vector3d kbv = BendingRow(kb, v, i);
-      state.rhs.segment<3>(3 * i) -= state.bending_coeff * kbv;
-      state.force.segment<3>(3 * i) -= tau_b * kbv;
+      Eigen::Vector3d b = state.impulse.segment<3>(3 * i) - state.membrane_coeff * MembraneRow(model, state, v, i);
+      if (bending) b -= state.bending_coeff * BendingRow(model.bending, v, i);
+      state.rhs.segment<3>(3 * i) = b;
     }
   });
 }
@@ -78,9 +71,12 @@ void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept {
   }
 }
 
-void ZeroGuessResidual(const Model& model, const State& state, Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept {
+void PrescribedChange(const State& state, Eigen::VectorXd& q) noexcept {
   q = state.z;
   ApplyComplementFilter(state, q);
+}
+
+void ZeroGuessResidual(const Model& model, const State& state, const Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept {
   b = state.rhs;
   const BlockPattern& p = model.pattern;
   const ScalarCsr& kb = model.bending;
@@ -130,6 +126,7 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
   Eigen::VectorXd& s = state.pcg_s;
 
   // the residual of a zero guess, S (b - A (I - S) z), the reference of the tolerance (StopThreshold)
+  PrescribedChange(state, q);
   ZeroGuessResidual(model, state, q, s);
   // δ0 = b'' P b';  dv = S y0 + (I - S) z
   const double delta0 = ParallelSum(state, nv, [&](int begin, int end) {

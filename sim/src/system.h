@@ -13,9 +13,10 @@
 
 namespace fabric::sim::internal {
 
-// With K v0 computed once per row: rhs -= (h τ + h²) K v0 (membrane and bending), and
-// force -= τ K v0, the viscous force.
-void AddVelocityTerms(const Model& model, State& state) noexcept;
+// rhs = impulse - (A - M) v0 = h (f0 + friction) - (h τ + h²) K v0 (membrane and bending: the
+// viscous and the implicit velocity terms), over the pattern's rows. The SSOR PCG makes rhs in
+// its first pass over the rows instead (RhsAndResidual in pcg_ssor.cc).
+void CompleteRhs(const Model& model, State& state) noexcept;
 
 // state.reaction = (I - S)(A dv - b) / h, the force each constraint exerts on the cloth; only
 // constrained vertices have a row to compute
@@ -130,10 +131,12 @@ inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const E
   return Unpack(y);
 }
 
-// q = (I - S) z, the prescribed velocity change, and b' = S (b - A q), the residual of a zero
-// guess. A q is taken column by column at the few vertices with a prescribed change (the
-// contacts), not as a product over the whole cloth.
-void ZeroGuessResidual(const Model& model, const State& state, Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept;
+// q = (I - S) z, the prescribed velocity change
+void PrescribedChange(const State& state, Eigen::VectorXd& q) noexcept;
+// b' = S (b - A q), the residual of a zero guess, from q = (I - S) z. A q is taken column by
+// column at the few vertices with a prescribed change (the contacts), not as a product over the
+// whole cloth.
+void ZeroGuessResidual(const Model& model, const State& state, const Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept;
 
 // x <- S x, per vertex
 void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept;

@@ -1,5 +1,5 @@
 // The forces of a state and their Jacobian, as the step evaluates them: co-rotational membrane,
-// quadratic bending and gravity (viscous forces depend on velocity and are added by the step).
+// quadratic bending and gravity (viscous forces depend on velocity: they enter the step's right-hand side).
 #pragma once
 
 #include "fabric/sim/model.h"

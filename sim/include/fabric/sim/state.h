@@ -100,8 +100,9 @@ struct State {
   Eigen::VectorXd dv_before;  // the velocity change of the step before (for the warm start)
 
   // per-step scratch and results
-  Eigen::VectorXd force;   // total force at the start of the step, N   (3 nv)
-  Eigen::VectorXd rhs;     // b of A dv = b, N·s                         (3 nv)
+  Eigen::VectorXd force;    // elastic, bending and gravitational force at the start of the step, N (3 nv)
+  Eigen::VectorXd impulse;  // h (force + friction): b without its velocity terms, N·s       (3 nv)
+  Eigen::VectorXd rhs;      // b of A dv = b, N·s                                          (3 nv)
   Eigen::VectorXd reaction;  // force each constraint exerts on the cloth, N (3 nv; 0 if free)
   std::vector<Eigen::Matrix<double, 3, 2>> rotation;  // per-triangle rotation R (3x2)  (nt)
   // membrane R K R' blocks, N/m, upper triangle, packed (rows 0-2; row 3 stays zero, for the
