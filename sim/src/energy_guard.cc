@@ -4,6 +4,7 @@
 
 #include "fabric/sim/membrane.h"
 #include "membrane_lanes.h"
+#include "system.h"
 
 namespace fabric::sim::internal {
 namespace {
@@ -81,6 +82,17 @@ double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, in
   return 0.5 * diagonal + upper;
 }
 
+double BendingEnergyAndProduct(const Model& model, const Eigen::VectorXd& x, Eigen::VectorXd& product, int begin,
+                               int end) noexcept {
+  V4 energy = {};
+  for (int i = begin; i < end; ++i) {
+    const V4 kx = BendingRowPacked(model.bending, x.data(), i);
+    Store3(product.data() + 3 * i, kx);
+    energy = MultiplyAdd(Load3(x.data() + 3 * i), kx, energy);
+  }
+  return 0.5 * Sum(energy);
+}
+
 double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation,
                           const Eigen::VectorXd& x) noexcept {
   double e = 0.0;
@@ -124,7 +136,10 @@ double RefreshAroundContacts(const Model& model, State& state) noexcept {
     }
   }
   if (model.components.bending) {
-    // ½ (g + d)' K (g + d) - ½ g' K g = d' K g + ½ d' K d, d nonzero on the contact vertices only
+    // ½ (g + d)' K (g + d) - ½ g' K g = d' K g + ½ d' K d, d nonzero on the contact vertices
+    // only. The rows of K x that d changes (those of K's column i, which is its row i: K is
+    // symmetric) are computed again, each once, exactly as a product over the whole cloth
+    // would: the forces are bit for bit those of a step without the guard.
     const ScalarCsr& k = model.bending;
     for (int i : state.contact_vertices) {
       const Eigen::Vector3d di = x.segment<3>(3 * i) - g.segment<3>(3 * i);
@@ -134,6 +149,9 @@ double RefreshAroundContacts(const Model& model, State& state) noexcept {
         const int j = k.col[s];
         kg += k.value[s] * g.segment<3>(3 * j);
         kd += k.value[s] * (x.segment<3>(3 * j) - g.segment<3>(3 * j));
+        if (state.vertex_stamp[j] == stamp) continue;
+        state.vertex_stamp[j] = stamp;
+        Store3(state.guard_bending.data() + 3 * j, BendingRowPacked(k, x.data(), j));
       }
       delta += di.dot(kg) + 0.5 * di.dot(kd);
     }

@@ -35,11 +35,18 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept;
 
-// The state left by the last step had its rotations computed by the guard (state.rotation at
-// state.guard_x). After DetectContacts moved the contact vertices from guard_x to state.x:
-// recomputes the rotations of the triangles around the contact vertices (so that
-// state.rotation is what ComputeForces(kRecompute) would compute) and returns the change of
-// the membrane and bending energy from guard_x to state.x.
+// product = K_b x on the vertex rows [begin, end), and those rows' share of the bending energy,
+// ½ Σ_i x_i · (K_b x)_i: the energy at x, and the product whose negative is the bending force
+// there (the next step's, when x is the end of this one)
+double BendingEnergyAndProduct(const Model& model, const Eigen::VectorXd& x, Eigen::VectorXd& product, int begin,
+                               int end) noexcept;
+
+// The state left by the last step had its rotations and K_b x computed by the guard
+// (state.rotation and state.guard_bending at state.guard_x). After DetectContacts moved the
+// contact vertices from guard_x to state.x: recomputes the rotations of the triangles around
+// the contact vertices (so that state.rotation is what ComputeForces(kRecompute) would
+// compute), brings guard_bending to K_b state.x, and returns the change of the membrane and
+// bending energy from guard_x to state.x.
 double RefreshAroundContacts(const Model& model, State& state) noexcept;
 
 }  // namespace fabric::sim::internal

@@ -58,7 +58,8 @@ void AddBatch(const Model& model, State& state, const TriangleLanes& b, Rotation
 
 }  // namespace
 
-void ComputeForces(const Model& model, State& state, RotationUpdate rotations, Tangent tangent) noexcept {
+void ComputeForces(const Model& model, State& state, RotationUpdate rotations, Tangent tangent,
+                   const Eigen::VectorXd* bending_product) noexcept {
   const ThreadSplit& split = model.split;
   const int nv = model.num_vertices;
   // each part clears its own rows and blocks and adds its own triangles; the triangles that
@@ -77,7 +78,12 @@ void ComputeForces(const Model& model, State& state, RotationUpdate rotations, T
   for (int k = split.lanes_part1_end; k < batches; ++k) AddBatch(model, state, split.lanes[k], rotations, tangent);
   if (!model.components.bending && !model.components.gravity) return;
   internal::ParallelFor(state, nv, [&](int begin, int end, int) {
-    if (model.components.bending) internal::AddBendingProduct(model, -1.0, state.x, state.force, begin, end);
+    if (model.components.bending && bending_product) {
+      const auto rows = Eigen::seqN(3 * begin, 3 * (end - begin));
+      state.force(rows) -= (*bending_product)(rows);
+    } else if (model.components.bending) {
+      internal::AddBendingProduct(model, -1.0, state.x, state.force, begin, end);
+    }
     if (model.components.gravity) {
       for (int i = begin; i < end; ++i) state.force.segment<3>(3 * i) += model.mass[i] * model.gravity;
     }

@@ -84,11 +84,13 @@ State MakeState(const Model& model) {
   // next to its Model, and the guard can be switched on without a new State)
   s.guard.budget = internal::GuardBudget(model);
   s.guard_x = s.x;
+  s.guard_bending = Eigen::VectorXd::Zero(n);
   s.trial_x = Eigen::VectorXd::Zero(n);
   s.trial_v = Eigen::VectorXd::Zero(n);
   s.trial_dv = Eigen::VectorXd::Zero(n);
   s.trial_rotation = s.rotation;
   s.triangle_stamp.assign(model.num_triangles, 0);
+  s.vertex_stamp.assign(model.num_vertices, 0);
   if (model.solver.threads == 2) s.workers = std::make_shared<internal::WorkerPair>();
 #if FABRIC_WITH_SUITESPARSE
   if (model.solver.linear_solver == LinearSolverType::kCholmod) {

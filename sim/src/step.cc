@@ -122,7 +122,8 @@ struct EndEnergy {
   double total = 0.0;
 };
 
-// Energy at the trial end, with the polar rotations there (stored in state.trial_rotation).
+// Energy at the trial end, with the polar rotations there (stored in state.trial_rotation) and
+// K_b x1 (in state.guard_bending: the next step's bending force, if this trial is committed).
 EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
   // halves of the triangle batches and of the vertices, on two threads when the state has a worker
   EndEnergy part[2];
@@ -130,8 +131,11 @@ EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
     const int batches = static_cast<int>(model.split.lanes.size());
     const internal::Range t = internal::Half(batches, k), v = internal::Half(model.num_vertices, k);
     part[k].elastic =
-        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t.begin, t.end) +
-        internal::BendingEnergy(model, state.trial_x, v.begin, v.end);
+        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t.begin, t.end);
+    if (model.components.bending) {
+      part[k].elastic +=
+          internal::BendingEnergyAndProduct(model, state.trial_x, state.guard_bending, v.begin, v.end);
+    }
     part[k].total = part[k].elastic + internal::KineticEnergy(model, state.trial_v, v.begin, v.end) +
                     internal::GravitationalEnergy(model, state.trial_x, v.begin, v.end);
   });
@@ -261,8 +265,8 @@ StepStatus Step(const Model& model, State& state) noexcept {
   state.membrane_coeff = h * model.material.damping.stretch + h * h;
   state.bending_coeff = c.bending ? h * model.material.damping.bend + h * h : 0.0;
   ++state.guard_stamp;
-  // the rotations the guard computed at the end of the last step are those of state.x, unless
-  // the caller moved the cloth since
+  // the rotations and K_b x the guard computed at the end of the last step are those of
+  // state.x, unless the caller moved the cloth since
   const bool reuse = guard && state.guard_valid && SameVector(state.x, state.guard_x);
   state.guard_valid = false;
 
@@ -273,7 +277,8 @@ StepStatus Step(const Model& model, State& state) noexcept {
   if (reuse) {
     // only the triangles around the contact vertices moved since the guard's polar rotations
     elastic0 = state.guard_elastic + internal::RefreshAroundContacts(model, state);
-    ComputeForces(model, state, RotationUpdate::kFrozen);
+    ComputeForces(model, state, RotationUpdate::kFrozen, Tangent::kWithGeometric,
+                  c.bending ? &state.guard_bending : nullptr);
   } else {
     ComputeForces(model, state, RotationUpdate::kRecompute);
     if (guard) {

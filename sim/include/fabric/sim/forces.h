@@ -16,8 +16,11 @@ enum class Tangent {
 // Fills state.force (N) with the elastic, bending and gravitational forces at state.x and
 // state.stiffness_blocks with the membrane blocks R K R' (+ K_g), so that the step's tangent
 // is ∂f/∂x ≈ -(K_m + K_g + K_b ⊗ I3). kRecompute takes each triangle's rotation from the
-// polar decomposition at state.x and stores it; kFrozen keeps state.rotation.
+// polar decomposition at state.x and stores it; kFrozen keeps state.rotation. bending_product,
+// if given, is (K_b ⊗ I3) state.x, already at hand (the energy guard's), and the bending force
+// is its negative.
 void ComputeForces(const Model& model, State& state, RotationUpdate rotations,
-                   Tangent tangent = Tangent::kWithGeometric) noexcept;
+                   Tangent tangent = Tangent::kWithGeometric,
+                   const Eigen::VectorXd* bending_product = nullptr) noexcept;
 
 }  // namespace fabric::sim
