@@ -144,7 +144,7 @@ struct State {
   EnergyGuardStats guard;
   Eigen::VectorXd guard_x;  // positions the last step left, whose rotations state.rotation holds (3 nv)
   double guard_elastic = 0.0;  // membrane + bending energy at guard_x, J
-  // K_b guard_x, N/m·m (the bending force there is its negative); during a step, K_b trial_x
+  // K_b guard_x, N (the bending force there is its negative); during a step, K_b trial_x
   Eigen::VectorXd guard_bending;  // (3 nv)
   bool guard_valid = false;    // guard_x, guard_elastic, guard_bending and state.rotation belong together
   long guard_stamp = 0;        // step attempts, to visit each triangle (and vertex) once per attempt
