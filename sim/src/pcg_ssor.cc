@@ -283,6 +283,9 @@ void RhsAndResidual(const Model& model, State& state, const Eigen::VectorXd& x, 
         RowSums<false, false, 2>(s, i, vectors, lower);
         RowSums<false, true, 2>(s, i, vectors, upper);
       }
+      // DiagonalAdd's bending part, with the flag hoisted out of the loop (a helper that reads
+      // the flag row by row cost this pass 2 % more instructions, 7.03 M against 6.89 M in
+      // callgrind's 20 steps of `fabric-bench work --size 32`)
       const double kb_ii = bending ? state.bending_coeff * model.bending.diag[i] : 0.0;
       const V4 kv = kb_ii * vi + cm * Times(kii, vi) + (lower[1] + upper[1]);  // (A - M) v0
       const V4 bi = Load3(state.impulse.data() + 3 * i) - kv;

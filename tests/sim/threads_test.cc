@@ -192,7 +192,7 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
     }
   }
   // a backward entry inside the membrane pattern has K_b(j, i): K_b = D' W D is symmetric up to
-  // the round-off of its sums (they differ by up to 2.8e-17 N/m on the 9 x 8 grid)
+  // the round-off of its sums
   EXPECT_LT((bending - streamed).cwiseAbs().maxCoeff(), 1e-14 * bending.cwiseAbs().maxCoeff());
 }
 
