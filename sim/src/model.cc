@@ -293,6 +293,7 @@ Result<Model> Compile(const SceneSpec& spec) {
   m.dt = spec.dt;
   m.gravity = spec.gravity;
   m.solver = spec.solver;
+  if (m.solver.ssor_omega == 0.0) m.solver.ssor_omega = DefaultSsorOmega(m.num_vertices);
   m.material = spec.material;
   m.elasticity = spec.material.ElasticityTensor();
   m.rest_positions = spec.mesh.positions;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 namespace fabric::sim {
@@ -34,6 +35,21 @@ Result<PreconditionerType> PreconditionerFromString(const std::string& name) {
   return Error{"unknown preconditioner '" + name + "' (expected ssor or block_jacobi)"};
 }
 
+double DefaultSsorOmega(int vertices) noexcept {
+  // (log2 of the grid side, best ω) measured on the figure-8 scene
+  static constexpr double kMeasured[][2] = {{4.0, 1.2}, {5.0, 1.3}, {6.0, 1.6}, {7.0, 1.8}};
+  constexpr int kLast = std::size(kMeasured) - 1;
+  const double side = 0.5 * std::log2(std::max(vertices, 1));
+  if (side <= kMeasured[0][0]) return kMeasured[0][1];
+  for (int k = 1; k <= kLast; ++k) {
+    if (side <= kMeasured[k][0]) {
+      const double f = (side - kMeasured[k - 1][0]) / (kMeasured[k][0] - kMeasured[k - 1][0]);
+      return kMeasured[k - 1][1] + f * (kMeasured[k][1] - kMeasured[k - 1][1]);
+    }
+  }
+  return kMeasured[kLast][1];
+}
+
 bool SolverOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& msg) {
     if (error) *error = msg;
@@ -46,8 +62,8 @@ bool SolverOptions::IsValid(std::string* error) const {
     return fail("solver.velocity_tolerance must be a finite non-negative speed (m/s)");
   }
   if (threads != 1 && threads != 2) return fail("solver.threads must be 1 or 2");
-  if (!(std::isfinite(ssor_omega) && ssor_omega > 0.0 && ssor_omega < 2.0)) {
-    return fail("solver.ssor_omega must lie strictly between 0 and 2");
+  if (!(std::isfinite(ssor_omega) && ssor_omega >= 0.0 && ssor_omega < 2.0)) {
+    return fail("solver.ssor_omega must lie strictly between 0 and 2 (0: by the mesh's size)");
   }
   if (max_iterations < 1 || max_iterations > 100000) {
     return fail("solver.max_iterations must be between 1 and 100000");

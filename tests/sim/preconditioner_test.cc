@@ -4,6 +4,7 @@
 // iterations.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "fabric/sim/contact.h"
@@ -77,13 +78,46 @@ INSTANTIATE_TEST_SUITE_P(Omegas, Preconditioner, ::testing::Values(0.7, 1.0, 1.5
 TEST(PreconditionerOptions, RelaxationOutsideTheOpenIntervalIsRefused) {
   SolverOptions o;
   std::string error;
-  for (double omega : {0.0, 2.0, -1.0, 1.0 / 0.0}) {
+  for (double omega : {2.0, -1.0, -1e-300, 1.0 / 0.0, 0.0 / 0.0}) {
     o.ssor_omega = omega;
     EXPECT_FALSE(o.IsValid(&error)) << omega;
     EXPECT_NE(error.find("ssor_omega"), std::string::npos);
   }
-  o.ssor_omega = 1.5;
-  EXPECT_TRUE(o.IsValid(&error));
+  for (double omega : {0.0, 1e-3, 1.5, 1.999}) {  // 0: by the mesh's size
+    o.ssor_omega = omega;
+    EXPECT_TRUE(o.IsValid(&error)) << omega;
+  }
+}
+
+TEST(PreconditionerOptions, DefaultRelaxationFollowsTheMeasuredOptimumWithTheMeshSize) {
+  // the measured points (scene.h), the interpolation between them, the ends kept outside
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(16 * 16), 1.2);
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(32 * 32), 1.3);
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(64 * 64), 1.6);
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(128 * 128), 1.8);
+  EXPECT_NEAR(DefaultSsorOmega(45 * 45), 1.3 + 0.3 * std::log2(45.0 / 32.0), 1e-12);
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(3 * 3), 1.2);
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(0), 1.2);
+  EXPECT_DOUBLE_EQ(DefaultSsorOmega(1000 * 1000), 1.8);
+  double last = 0.0;
+  for (int side = 2; side <= 300; ++side) {
+    const double omega = DefaultSsorOmega(side * side);
+    EXPECT_GE(omega, last) << side;
+    EXPECT_TRUE(omega > 0.0 && omega < 2.0) << side;
+    last = omega;
+  }
+}
+
+TEST(PreconditionerOptions, CompileResolvesTheDefaultRelaxationAndKeepsAGivenOne) {
+  auto spec = testing::PinnedDampedCloth(0.1, 12);
+  spec.solver.ssor_omega = 0.0;
+  auto by_size = Compile(spec);
+  ASSERT_TRUE(by_size.ok()) << by_size.error();
+  EXPECT_DOUBLE_EQ(by_size.value().solver.ssor_omega, DefaultSsorOmega(by_size.value().num_vertices));
+  spec.solver.ssor_omega = 1.05;
+  auto given = Compile(spec);
+  ASSERT_TRUE(given.ok()) << given.error();
+  EXPECT_DOUBLE_EQ(given.value().solver.ssor_omega, 1.05);
 }
 
 }  // namespace

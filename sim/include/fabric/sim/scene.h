@@ -44,10 +44,9 @@ struct SolverOptions {
   int threads = 1;  // 1, or 2: the PCG's loops split over a persistent second thread
   LinearSolverType linear_solver = LinearSolverType::kPcg;
   PreconditionerType preconditioner = PreconditionerType::kSsor;
-  // relaxation factor of the SSOR preconditioner, 0 < ω < 2. 1.5 measured best over the
-  // figure-8 scene at 32² to 128² (PCG iterations against ω = 1: 24 vs 26 at equal or lower
-  // error, 29 vs 39, 52 vs 83)
-  double ssor_omega = 1.5;
+  // relaxation factor of the SSOR preconditioner, 0 < ω < 2; 0 (the default): by the mesh's
+  // size, DefaultSsorOmega(vertices), which Compile puts in the model
+  double ssor_omega = 0.0;
   // The energy guard of the step (step.h): a step whose total energy grows by more than the
   // constraints' work and a small budget is corrected and reported as kEnergyGrowth.
   bool energy_guard = true;
@@ -61,6 +60,13 @@ struct SolverOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// The SSOR relaxation factor that needs the fewest PCG iterations on a mesh of this many
+// vertices. The optimum grows with the mesh (SSOR's, as SOR's, tends to 2 as the grid is
+// refined): on the figure-8 scene it was 1.2 at 16², 1.3 at 32² (also at a 2 ms step), 1.6 at
+// 64² and 1.8 at 128² (bench/README.md), and between those sizes this interpolates linearly
+// in log(sqrt(vertices)), keeping the end values outside them.
+double DefaultSsorOmega(int vertices) noexcept;
 
 struct SceneSpec {
   TriangleMesh mesh;
