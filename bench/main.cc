@@ -19,13 +19,14 @@ const char* const kUsage =
     "  stability   stiff and extreme cases: stable or not, energy growth, non-finite numbers\n"
     "  trimming    step time with and without bending, viscosity and fingers\n"
     "  work        memory per vertex and flops per step against the paper's cost model\n"
+    "  solve       the cost of one PCG iteration and of the solve's fixed part (warm caches)\n"
     "\n"
     "common options:\n"
     "  --quick          short smoke configuration\n"
     "  --full           add the slow configurations (128² peers)\n"
     "  --out DIR        results folder (default bench-out)\n"
     "  --steps N        timed steps per configuration (mode default otherwise)\n"
-    "  --size N         one grid size only (scaling, work)\n"
+    "  --size N         one grid size only (scaling, work; solve: its grid)\n"
     "  --threads N      solver threads, 1 or 2 (scaling, stability; 2: the step split over a\n"
     "                   second core, the SSOR sweeping the cloth's two halves at once)\n"
     "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-3)\n"
@@ -52,7 +53,8 @@ int main(int argc, char** argv) {
                              {"accuracy", RunAccuracy, kAccuracyHelp},
                              {"stability", RunStability, kStabilityHelp},
                              {"trimming", RunTrimming, kTrimmingHelp},
-                             {"work", RunWork, kWorkHelp}};
+                             {"work", RunWork, kWorkHelp},
+                             {"solve", RunSolve, kSolveHelp}};
   if (options->mode.empty()) {
     std::fputs(kUsage, options->help ? stdout : stderr);
     return options->help ? 0 : 2;

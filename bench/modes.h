@@ -14,6 +14,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command);
 int RunStability(const BenchOptions& options, const std::string& command);
 int RunTrimming(const BenchOptions& options, const std::string& command);
 int RunWork(const BenchOptions& options, const std::string& command);
+int RunSolve(const BenchOptions& options, const std::string& command);
 
 extern const char* const kScalingHelp;
 extern const char* const kPeersHelp;
@@ -21,5 +22,6 @@ extern const char* const kAccuracyHelp;
 extern const char* const kStabilityHelp;
 extern const char* const kTrimmingHelp;
 extern const char* const kWorkHelp;
+extern const char* const kSolveHelp;
 
 }  // namespace fabric::bench

@@ -6,7 +6,7 @@ endforeach()
 # the program: help for every mode, and the quick stability matrix runs and exits 0 (not 3:
 # no non-finite number escaped)
 add_test(NAME bench_cli_help COMMAND fabric-bench --help)
-foreach(mode scaling peers accuracy stability trimming work)
+foreach(mode scaling peers accuracy stability trimming work solve)
   add_test(NAME bench_cli_help_${mode} COMMAND fabric-bench ${mode} --help)
 endforeach()
 add_test(NAME bench_cli_unknown_mode COMMAND fabric-bench no-such-mode)
@@ -19,3 +19,7 @@ add_test(NAME bench_cli_stability_quick_two_threads
          COMMAND fabric-bench stability --quick --threads 2 --no-progress
                  --out ${CMAKE_CURRENT_BINARY_DIR}/stability-quick-threads2)
 set_tests_properties(bench_cli_stability_quick_two_threads PROPERTIES TIMEOUT 120)
+# the solve probe runs on a small grid and reports an iteration cost
+add_test(NAME bench_cli_solve_quick
+         COMMAND fabric-bench solve --quick --size 12 --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/solve-quick)
+set_tests_properties(bench_cli_solve_quick PROPERTIES PASS_REGULAR_EXPRESSION "iteration [0-9.]+ µs, fixed part")
