@@ -63,7 +63,7 @@ bool SolverOptions::IsValid(std::string* error) const {
   }
   if (threads != 1 && threads != 2) return fail("solver.threads must be 1 or 2");
   if (!(std::isfinite(ssor_omega) && ssor_omega >= 0.0 && ssor_omega < 2.0)) {
-    return fail("solver.ssor_omega must lie strictly between 0 and 2 (0: by the mesh's size)");
+    return fail("solver.ssor_omega must be 0 (chosen by the mesh's size) or lie strictly between 0 and 2");
   }
   if (max_iterations < 1 || max_iterations > 100000) {
     return fail("solver.max_iterations must be between 1 and 100000");
