@@ -1,11 +1,13 @@
 // accuracy: error against run time. Four cases, each swept over mesh resolution, time step and
-// PCG tolerance one axis at a time around a base setting:
+// PCG tolerance one axis at a time around a base setting, and a fifth over the tolerance only:
 //   catenary  the 0.20 x 0.05 m strip against Irvine's elastic catenary (static sag);
 //   dynamic   the figure-8 cloth falling for 0.12 s against a fine-mesh, small-step CHOLMOD run
 //             (positions of the 9 x 9 nodes every grid shares);
 //   bending   the heavy-elastica cantilever against its shooting solution (tip position);
 //   contact   a fingertip pressed 10 mm into a cloth pinned on four edges against a fine, tightly
-//             converged PCG run (the force on the finger, mean over the last 50 ms).
+//             converged PCG run (the force on the finger, mean over the last 50 ms);
+//   stroke    the figure-8 fingertip stroking a 32² cloth against the same run solved at
+//             tolerance 1e-9 (the force on the finger over the stroke): the tolerance alone.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,7 +30,8 @@ namespace fabric::bench {
 const char* const kAccuracyHelp =
     "fabric-bench accuracy [--quick] [--out DIR]\n"
     "  Error against wall time per simulated second for four cases, each swept over mesh\n"
-    "  resolution, time step (0.25..5 ms) and PCG tolerance (1e-1..1e-6) one axis at a time:\n"
+    "  resolution, time step (0.25..5 ms) and PCG tolerance (1e-1..1e-6) one axis at a time,\n"
+    "  and a fifth swept over the tolerance only:\n"
     "    catenary: 0.20 x 0.05 m strip, Poisson 0, pinned x-/x+, sag after 2 s vs Irvine;\n"
     "    dynamic:  the figure-8 cloth (no finger) falling 0.12 s, node positions vs a 49² CHOLMOD\n"
     "              run at dt 0.5 ms;\n"
@@ -36,7 +39,10 @@ const char* const kAccuracyHelp =
     "              the shooting solution;\n"
     "    contact:  an 8 mm fingertip pressed 10 mm into a cloth pinned on four edges, finger\n"
     "              force (mean over the last 50 ms of 0.3 s) vs a 49² PCG run at tolerance 1e-8,\n"
-    "              dt 0.5 ms.\n"
+    "              dt 0.5 ms;\n"
+    "    stroke:   the figure-8 scene at 32², the force on the fingertip while it strokes\n"
+    "              (0.5-1.5 s), RMS difference from the same run at tolerance 1e-9, relative to\n"
+    "              the RMS force.\n"
     "  Settings whose median step is under 1 ms with dt <= 1 ms (the 1 kHz budget) are marked.\n"
     "  --quick: shorter runs, fewer settings, coarser references. Writes accuracy.csv,\n"
     "  accuracy_<case>.svg, accuracy.md.\n";
@@ -283,6 +289,63 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     cases.push_back(c);
   }
 
+  // stroke: the haptic signal itself, the force on the figure-8 fingertip while it strokes,
+  // against the same mesh and time step solved tightly: what the PCG tolerance alone costs the
+  // force a user feels (the mesh's own error is the contact case's)
+  {
+    const double begin = 0.5, end = q ? 0.7 : 1.5;  // in contact: pressed by 0.5 s, stroking to 1.5 s
+    const int n0 = 32;
+    auto forces = [=](const sim::Model& model, Outcome* o) {
+      auto f = std::make_shared<std::vector<Eigen::Vector3d>>();
+      *o = Simulate(
+          model, end,
+          [&](const sim::State& s) {
+            if (s.time > begin + 1e-9) f->push_back(s.fingers[0].force);
+          },
+          nullptr);
+      return f;
+    };
+    auto scene = [](double dt, double tol, int max_iterations) {
+      ClothOptions co;
+      co.n = n0;
+      co.dt = dt;
+      co.tolerance = tol;
+      co.max_iterations = max_iterations;
+      return PaperCloth(co);
+    };
+    auto reference = std::make_shared<std::shared_ptr<std::vector<Eigen::Vector3d>>>();
+    Case c;
+    c.name = "stroke";
+    c.title = "Fingertip stroke (figure-8 scene, 32²): finger force error against a tight solve";
+    c.error_label = "RMS finger force error / RMS force";
+    c.resolution_label = "vertices per side";
+    c.reference = "the same mesh and dt 1 ms at relative tolerance 1e-9 (velocity floor 1e-12 m/s); error over " +
+                  Fixed(begin, 1) + "-" + Fixed(end, 1) + " s of the stroke";
+    for (double tol : q ? std::vector<double>{1e-1, 1e-3} : std::vector<double>{1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4})
+      c.settings.push_back({"tolerance", n0, 1e-3, tol});
+    c.prepare = [=]() {
+      sim::SceneSpec spec = scene(1e-3, 1e-9, 20000);
+      spec.solver.velocity_tolerance = 1e-12;
+      auto model = Build(spec);
+      if (!model) return;
+      Outcome o;
+      *reference = forces(*model, &o);
+    };
+    c.run = [=](const Setting& s) {
+      auto model = Build(scene(s.dt, s.tol, 100));  // the real-time cap
+      if (!model || !*reference) return Outcome{};
+      Outcome o;
+      const auto f = forces(*model, &o);
+      const std::vector<Eigen::Vector3d>& r = **reference;
+      if (f->size() != r.size() || r.empty()) return o;
+      double err = 0.0, norm = 0.0;
+      for (size_t k = 0; k < r.size(); ++k) err += ((*f)[k] - r[k]).squaredNorm(), norm += r[k].squaredNorm();
+      o.error = std::sqrt(err / norm);
+      return o;
+    };
+    cases.push_back(c);
+  }
+
   // run everything
   long total = 0;
   for (const Case& c : cases) total += static_cast<long>(c.settings.size()) + (c.prepare ? 1 : 0);
@@ -346,9 +409,12 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     for (const Setting& s : c.settings) {
       if (s.sweep == "dt") base_n = s.n;
     }
-    md += "### " + c.title + "\n\nReference: " + c.reference + ". Resolution: " + c.resolution_label +
-          ". Base setting of the dt and tolerance sweeps: resolution " + std::to_string(base_n) +
-          ", dt 1 ms, tolerance 1e-4 (the mesh sweep uses dt 1 ms, tolerance 1e-4).\n\n" + table +
+    const std::string base =
+        base_n > 0 ? ". Base setting of the dt and tolerance sweeps: resolution " + std::to_string(base_n) +
+                         ", dt 1 ms, tolerance 1e-4 (the mesh sweep uses dt 1 ms, tolerance 1e-4)"
+                   : ". Tolerance sweep only, resolution " + std::to_string(c.settings.front().n) + ", dt 1 ms";
+    md += "### " + c.title + "\n\nReference: " + c.reference + ". Resolution: " + c.resolution_label + base +
+          ".\n\n" + table +
           "\n![" + c.name + "](perf/accuracy_" + c.name + ".svg)\n\n";
   }
   bar.Finish();

@@ -16,7 +16,7 @@ struct BenchOptions {
   bool progress = true;    // progress bar on stderr
   bool help = false;
   std::string out = "bench-out";  // results folder (CSV, SVG, a Markdown fragment per mode)
-  int threads = 1;         // solver threads (2: the PCG uses block Jacobi on a second core)
+  int threads = 1;         // solver threads (2: the step split over a second core, the SSOR sweeping two halves)
   double tolerance = 1e-3;  // PCG relative tolerance of the timing scenes (figure8-press.json's)
   long steps = 0;          // timed steps per configuration; 0: the mode's default
   int size = 0;            // one grid size only (scaling, work); 0: the mode's sizes

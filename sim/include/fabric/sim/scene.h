@@ -25,7 +25,7 @@ Result<LinearSolverType> LinearSolverFromString(const std::string& name);
 enum class PreconditionerType {
   // symmetric block SOR of the filtered system, applied with Eisenstat's trick so that an
   // iteration costs about one matrix-vector product, like block Jacobi, but converges in
-  // fewer iterations; sequential, so a two-thread solve uses block Jacobi instead
+  // fewer iterations; on two threads each sweeps one half of the cloth (Model::split)
   kSsor,
   kBlockJacobi,  // the inverse 3x3 diagonal blocks (Baraff & Witkin)
 };
