@@ -45,7 +45,7 @@ const char* const kAccuracyHelp =
     "              the RMS force.\n"
     "  Settings whose median step is under 1 ms with dt <= 1 ms (the 1 kHz budget) are marked.\n"
     "  --quick: shorter runs, fewer settings, coarser references. Writes accuracy.csv,\n"
-    "  accuracy_<case>.svg, accuracy.md.\n";
+    "  accuracy_<case>.svg, accuracy.md; exits 1 when a setting's error could not be measured.\n";
 
 namespace {
 
@@ -351,6 +351,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
   for (const Case& c : cases) total += static_cast<long>(c.settings.size()) + (c.prepare ? 1 : 0);
   Progress bar("accuracy", total, options.progress);
   long done = 0;
+  int unmeasured = 0;  // settings whose error came out NaN: the mode fails
   CsvWriter csv({"case", "sweep", "resolution", "dt_ms", "tolerance", "steps", "sim_time_s", "wall_s",
                  "wall_per_sim_second_s", "step_median_us", "step_p99_us", "pcg_iterations_mean", "not_converged",
                  "rejected", "energy_corrected", "error", "error_unit", "within_1khz_budget", "reference"});
@@ -375,6 +376,11 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       const auto key = std::make_tuple(s.n, s.dt, s.tol);
       if (!ran.count(key)) ran[key] = c.run(s);
       const Outcome o = ran[key];
+      if (!std::isfinite(o.error)) {
+        std::fprintf(stderr, "accuracy: %s %s %d: no error measured (a run or its reference failed)\n", c.name.c_str(),
+                     s.sweep.c_str(), s.n);
+        ++unmeasured;
+      }
       const double per_sim = o.sim_s > 0 ? o.wall_s / o.sim_s : std::nan("");
       const bool budget = o.step_median_us < 1000.0 && s.dt <= 1e-3 + 1e-12 && o.steps > 0;
       csv.Row({c.name, s.sweep, std::to_string(s.n), CsvNumber(1e3 * s.dt), CsvNumber(s.tol), std::to_string(o.steps),
@@ -426,7 +432,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
               "change the equilibrium. The swept tolerance is PCG's relative one; the solver's default absolute floor "
               "(SolverOptions::velocity_tolerance, " + CsvNumber(sim::SolverOptions{}.velocity_tolerance) +
               " m/s) applies to every swept setting.\n\n" + md);
-  return report.Finish() ? 0 : 1;
+  return report.Finish() && unmeasured == 0 ? 0 : 1;
 }
 
 }  // namespace fabric::bench

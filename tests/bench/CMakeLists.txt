@@ -23,3 +23,7 @@ set_tests_properties(bench_cli_stability_quick_two_threads PROPERTIES TIMEOUT 12
 add_test(NAME bench_cli_solve_quick
          COMMAND fabric-bench solve --quick --size 12 --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/solve-quick)
 set_tests_properties(bench_cli_solve_quick PROPERTIES PASS_REGULAR_EXPRESSION "iteration [0-9.]+ µs, fixed part")
+# the accuracy mode's quick matrix runs with every error measured (it exits 1 on a NaN error)
+add_test(NAME bench_cli_accuracy_quick
+         COMMAND fabric-bench accuracy --quick --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy-quick)
+set_tests_properties(bench_cli_accuracy_quick PROPERTIES TIMEOUT 300)
