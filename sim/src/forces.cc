@@ -16,26 +16,24 @@ using internal::V4;
 // upper triangle only: the block of vertices (v_a, v_b) with v_a > v_b is stored as its
 // transpose, R K_ba R' (K is symmetric). Packed column by column: column c of R K R' is
 // (R K) (row c of R)' = (R K)_0 R(c, 0) + (R K)_1 R(c, 1).
-void ScatterTriangle(const Model& model, State& state, int t, const internal::ForceLanes& lanes, int lane) noexcept {
-  const MembraneElement& e = model.elements[t];
-  for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * e.v[k]) += internal::Lane(lanes.f[k], lane);
-  const Matrix32d& R = state.rotation[t];
-  const double geometric[3][3] = {{lanes.g00[lane], lanes.g01[lane], lanes.g02[lane]},
-                                  {lanes.g01[lane], lanes.g11[lane], lanes.g12[lane]},
-                                  {lanes.g02[lane], lanes.g12[lane], lanes.g22[lane]}};
+void ScatterTriangle(State& state, const TriangleLanes& b, const internal::ForceLanes& lanes, int lane) noexcept {
+  for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * b.v[k][lane]) += internal::Lane(lanes.f[k], lane);
+  const Matrix32d& R = state.rotation[b.t[lane]];
+  const double geometric[6] = {lanes.g00[lane], lanes.g01[lane], lanes.g02[lane],
+                               lanes.g11[lane], lanes.g12[lane], lanes.g22[lane]};
   const V4 r0 = {R(0, 0), R(1, 0), R(2, 0), 0.0}, r1 = {R(0, 1), R(1, 1), R(2, 1), 0.0};
+  const V4 rc0[3] = {internal::Splat(R(0, 0)), internal::Splat(R(1, 0)), internal::Splat(R(2, 0))};
+  const V4 rc1[3] = {internal::Splat(R(0, 1)), internal::Splat(R(1, 1)), internal::Splat(R(2, 1))};
   static constexpr V4 kUnit[3] = {{1.0, 0.0, 0.0, 0.0}, {0.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, 0.0}};
-  for (int a = 0; a < 3; ++a) {
-    for (int b = a; b < 3; ++b) {
-      const bool transposed = e.v[a] > e.v[b];
-      const auto k = e.stiffness.block<2, 2>(2 * (transposed ? b : a), 2 * (transposed ? a : b));
-      const V4 rk0 = r0 * k(0, 0) + r1 * k(1, 0), rk1 = r0 * k(0, 1) + r1 * k(1, 1);
-      const double g = geometric[a][b];
-      double* stored = state.stiffness_blocks[e.slot[3 * a + b]].data();
-      for (int c = 0; c < 3; ++c) {
-        const V4 column = rk0 * R(c, 0) + rk1 * R(c, 1) + g * kUnit[c];
-        internal::Store(stored + 4 * c, internal::Load(stored + 4 * c) + column);
-      }
+  const TriangleLanes::Scatter& s = b.scatter[lane];
+  for (int pair = 0; pair < 6; ++pair) {
+    const double* k = s.k[pair];
+    const V4 rk0 = r0 * k[0] + r1 * k[1], rk1 = r0 * k[2] + r1 * k[3];
+    const double g = geometric[pair];
+    double* stored = state.stiffness_blocks[s.slot[pair]].data();
+    for (int c = 0; c < 3; ++c) {
+      const V4 column = rk0 * rc0[c] + rk1 * rc1[c] + g * kUnit[c];
+      internal::Store(stored + 4 * c, internal::Load(stored + 4 * c) + column);
     }
   }
 }
@@ -53,7 +51,7 @@ void AddBatch(const Model& model, State& state, const TriangleLanes& b, Rotation
   internal::ForceLanes out;
   internal::Forces(e, internal::GatherRotations(b, state.rotation), c, model.elasticity,
                    tangent == Tangent::kWithGeometric, out);
-  for (int lane = 0; lane < b.count; ++lane) ScatterTriangle(model, state, b.t[lane], out, lane);
+  for (int lane = 0; lane < b.count; ++lane) ScatterTriangle(state, b, out, lane);
 }
 
 }  // namespace

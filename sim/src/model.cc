@@ -200,6 +200,16 @@ void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end) {
       b.g2x[lane] = e.dm_inv(1, 0), b.g2y[lane] = e.dm_inv(1, 1);
       b.p1x[lane] = e.p1.x(), b.p1y[lane] = e.p1.y(), b.p2x[lane] = e.p2.x(), b.p2y[lane] = e.p2.y();
       b.area[lane] = e.area;
+      int pair = 0;
+      for (int a = 0; a < 3; ++a) {
+        for (int c = a; c < 3; ++c, ++pair) {
+          const bool transposed = e.v[a] > e.v[c];
+          const auto k = e.stiffness.block<2, 2>(2 * (transposed ? c : a), 2 * (transposed ? a : c));
+          double* d = b.scatter[lane].k[pair];
+          d[0] = k(0, 0), d[1] = k(1, 0), d[2] = k(0, 1), d[3] = k(1, 1);
+          b.scatter[lane].slot[pair] = e.slot[3 * a + c];
+        }
+      }
     }
     split.lanes.push_back(b);
   }

@@ -86,6 +86,16 @@ struct TriangleLanes {
   alignas(32) double g1x[4], g1y[4], g2x[4], g2y[4];
   alignas(32) double p1x[4], p1y[4], p2x[4], p2y[4];
   alignas(32) double area[4];
+  // The stiffness blocks' scatter, lane by lane: for each corner pair (a, b) with a <= b in the
+  // order (0,0), (0,1), (0,2), (1,1), (1,2), (2,2), the 2x2 block of K whose R k R' lands in the
+  // stored block (K_ab, or K_ba where v[a] > v[b] and the stored block is the transpose),
+  // column-major, and that stored block's index: one contiguous read per triangle instead of
+  // the element's 6x6 K
+  struct Scatter {
+    alignas(32) double k[6][4];
+    int slot[6];
+  };
+  Scatter scatter[4];
 };
 
 // How a step splits its work over two threads (solver.threads == 2); one thread sweeps the
