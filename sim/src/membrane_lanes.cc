@@ -3,12 +3,12 @@
 namespace fabric::sim::internal {
 namespace {
 
-V4 FourOf(const std::array<int, 4>& v, const double* x, int coordinate) noexcept {
-  return V4{x[3 * v[0] + coordinate], x[3 * v[1] + coordinate], x[3 * v[2] + coordinate], x[3 * v[3] + coordinate]};
-}
-
+// the 3-vectors x[3 v[k]..] of the four lanes, coordinate by coordinate: four loads and a
+// transpose, not twelve scalar loads put together lane by lane
 Lanes3 Gather(const std::array<int, 4>& v, const double* x) noexcept {
-  return {FourOf(v, x, 0), FourOf(v, x, 1), FourOf(v, x, 2)};
+  V4 a = Load3(x + 3 * v[0]), b = Load3(x + 3 * v[1]), c = Load3(x + 3 * v[2]), d = Load3(x + 3 * v[3]);
+  Transpose(a, b, c, d);
+  return {a, b, c};
 }
 
 Lanes3 Splat3(const Eigen::Vector3d& v) noexcept { return {Splat(v.x()), Splat(v.y()), Splat(v.z())}; }
@@ -55,12 +55,21 @@ CornerLanes OneCorners(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, con
   return {Splat3(x0), Splat3(x1), Splat3(x2)};
 }
 
+// A triangle's R is column-major, (a, b) in six consecutive doubles: its first four, (ax ay az
+// bx), are one load and a transpose for the four lanes; (by bz) are a pair each.
 RotationLanes GatherRotations(const TriangleLanes& b, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept {
-  // column-major: a triangle's R is (a, b) in six consecutive doubles
   const double* r[4] = {rotation[b.t[0]].data(), rotation[b.t[1]].data(), rotation[b.t[2]].data(),
                         rotation[b.t[3]].data()};
-  auto four = [&](int k) { return V4{r[0][k], r[1][k], r[2][k], r[3][k]}; };
-  return {{four(0), four(1), four(2)}, {four(3), four(4), four(5)}};
+  V4 ax = Load(r[0]), ay = Load(r[1]), az = Load(r[2]), bx = Load(r[3]);
+  Transpose(ax, ay, az, bx);
+#if defined(__AVX__)
+  const __m256d yz02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r[0] + 4)), _mm_loadu_pd(r[2] + 4), 1);
+  const __m256d yz13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r[1] + 4)), _mm_loadu_pd(r[3] + 4), 1);
+  const V4 by = _mm256_unpacklo_pd(yz02, yz13), bz = _mm256_unpackhi_pd(yz02, yz13);  // (y0 y1 y2 y3), (z0 z1 z2 z3)
+#else
+  const V4 by{r[0][4], r[1][4], r[2][4], r[3][4]}, bz{r[0][5], r[1][5], r[2][5], r[3][5]};
+#endif
+  return {{ax, ay, az}, {bx, by, bz}};
 }
 
 RotationLanes OneRotation(const Eigen::Matrix<double, 3, 2>& r) noexcept {
@@ -94,13 +103,20 @@ PolarLanes Polar(const ElementLanes& e, const CornerLanes& c) noexcept {
   return {{cs * w0 + sn * w1, cs * w1 - sn * w0}, nn, l1_squared, r_squared, scale};
 }
 
+// GatherRotations backwards: each lane's (ax ay az bx) from a transpose, (by bz) from a pair
 void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
                     const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                     std::vector<Eigen::Matrix<double, 3, 2>>& rotation) noexcept {
+  V4 first[4] = {p.r.a.x, p.r.a.y, p.r.a.z, p.r.b.x};
+  Transpose(first[0], first[1], first[2], first[3]);
+  double last[4][2];
+  for (int lane = 0; lane < 4; ++lane) last[lane][0] = p.r.b.y[lane], last[lane][1] = p.r.b.z[lane];
   for (int lane = 0; lane < b.count; ++lane) {
     const int t = b.t[lane];
     if (HasRotation(p, lane)) {
-      rotation[t] = Lane(p.r, lane);
+      double* r = rotation[t].data();
+      Store(r, first[lane]);
+      r[4] = last[lane][0], r[5] = last[lane][1];
     } else if (&fallback != &rotation) {
       rotation[t] = fallback[t];
     }

@@ -127,6 +127,26 @@ FABRIC_INLINE V4 Sums(V4 a, V4 b, V4 c) noexcept {
 #endif
 }
 
+// The 4x4 transpose of the rows a, b, c, d: afterwards a holds their first lanes, b their
+// second, and so on (a lane batch's corners or rotations, loaded vertex by vertex, into
+// coordinate by coordinate, and back)
+FABRIC_INLINE void Transpose(V4& a, V4& b, V4& c, V4& d) noexcept {
+#if defined(__AVX__)
+  const __m256d ab0 = _mm256_unpacklo_pd(a, b), ab1 = _mm256_unpackhi_pd(a, b);  // (a0 b0 a2 b2), (a1 b1 a3 b3)
+  const __m256d cd0 = _mm256_unpacklo_pd(c, d), cd1 = _mm256_unpackhi_pd(c, d);
+  a = _mm256_permute2f128_pd(ab0, cd0, 0x20);  // (a0 b0 c0 d0)
+  b = _mm256_permute2f128_pd(ab1, cd1, 0x20);
+  c = _mm256_permute2f128_pd(ab0, cd0, 0x31);
+  d = _mm256_permute2f128_pd(ab1, cd1, 0x31);
+#else
+  const V4 r[4] = {a, b, c, d};
+  a = V4{r[0][0], r[1][0], r[2][0], r[3][0]};
+  b = V4{r[0][1], r[1][1], r[2][1], r[3][1]};
+  c = V4{r[0][2], r[1][2], r[2][2], r[3][2]};
+  d = V4{r[0][3], r[1][3], r[2][3], r[3][3]};
+#endif
+}
+
 inline Packed3 Pack(const Eigen::Vector3d& v) noexcept { return Packed3(v.x(), v.y(), v.z(), 0.0); }
 inline PackedBlock Pack(const Eigen::Matrix3d& m) noexcept {
   PackedBlock b;
