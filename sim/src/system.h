@@ -78,9 +78,15 @@ FABRIC_INLINE V4 MembraneSlots(const Model& model, const State& state, const dou
 
 // Σ_k K_b(i, k) x_k over the slots [begin, end) of the bending matrix's row
 FABRIC_INLINE V4 BendingSlots(const ScalarCsr& kb, const double* x, int begin, int end) noexcept {
-  V4 sum = {};
-  for (int k = begin; k < end; ++k) sum += kb.value[k] * Load3(x + 3 * kb.col[k]);
-  return sum;
+  // two sums, the even and the odd slots, so that a row's adds form two chains, not one
+  V4 even = {}, odd = {};
+  int k = begin;
+  for (; k + 1 < end; k += 2) {
+    even += kb.value[k] * Load3(x + 3 * kb.col[k]);
+    odd += kb.value[k + 1] * Load3(x + 3 * kb.col[k + 1]);
+  }
+  if (k < end) even += kb.value[k] * Load3(x + 3 * kb.col[k]);
+  return even + odd;
 }
 
 // Row i of the membrane stiffness (its lower part, stored transposed, its diagonal block and its
