@@ -31,9 +31,10 @@ void ScatterTriangle(State& state, const TriangleLanes& b, const internal::Force
     const V4 rk0 = r0 * k[0] + r1 * k[1], rk1 = r0 * k[2] + r1 * k[3];
     const double g = geometric[pair];
     double* stored = state.stiffness_blocks[s.slot[pair]].data();
+    const bool first = (s.first >> pair) & 1u;
     for (int c = 0; c < 3; ++c) {
       const V4 column = rk0 * rc0[c] + rk1 * rc1[c] + g * kUnit[c];
-      internal::Store(stored + 4 * c, internal::Load(stored + 4 * c) + column);
+      internal::Store(stored + 4 * c, first ? column : internal::Load(stored + 4 * c) + column);
     }
   }
 }
@@ -60,14 +61,12 @@ void ComputeForces(const Model& model, State& state, RotationUpdate rotations, T
                    const Eigen::VectorXd* bending_product) noexcept {
   const ThreadSplit& split = model.split;
   const int nv = model.num_vertices;
-  // each part clears its own rows and blocks and adds its own triangles; the triangles that
-  // straddle the parts follow on this thread
+  // each part clears its own rows and adds its own triangles (whose first write to a block
+  // stores it: TriangleLanes::Scatter::first); the triangles that straddle the parts follow on
+  // this thread
   internal::RunParts(state, [&](int part) {
     const int v_begin = part == 0 ? 0 : split.vertex_half, v_end = part == 0 ? split.vertex_half : nv;
     state.force.segment(3 * v_begin, 3 * (v_end - v_begin)).setZero();
-    const int b_begin = part == 0 ? 0 : split.blocks_part0_end;
-    const int b_end = part == 0 ? split.blocks_part0_end : model.pattern.num_stored;
-    for (int b = b_begin; b < b_end; ++b) state.stiffness_blocks[b].setZero();
     const int l_begin = part == 0 ? 0 : split.lanes_part0_end;
     const int l_end = part == 0 ? split.lanes_part0_end : split.lanes_part1_end;
     for (int k = l_begin; k < l_end; ++k) AddBatch(model, state, split.lanes[k], rotations, tangent);

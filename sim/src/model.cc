@@ -186,8 +186,9 @@ void MakeSweepStreams(const Model& m, ThreadSplit& split) {
   fill(split.backward, false);
 }
 
-// The triangles split.triangles[begin, end) four at a time, appended to split.lanes
-void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end) {
+// The triangles split.triangles[begin, end) four at a time, appended to split.lanes; `reached`
+// marks the stored blocks the lanes so far write
+void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end, std::vector<bool>& reached) {
   for (int first = begin; first < end; first += 4) {
     TriangleLanes b;
     b.count = std::min(4, end - first);
@@ -207,7 +208,12 @@ void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end) {
           const auto k = e.stiffness.block<2, 2>(2 * (transposed ? c : a), 2 * (transposed ? a : c));
           double* d = b.scatter[lane].k[pair];
           d[0] = k(0, 0), d[1] = k(1, 0), d[2] = k(0, 1), d[3] = k(1, 1);
-          b.scatter[lane].slot[pair] = e.slot[3 * a + c];
+          const int slot = e.slot[3 * a + c];
+          b.scatter[lane].slot[pair] = slot;
+          if (lane < b.count && !reached[slot]) {
+            reached[slot] = true;
+            b.scatter[lane].first |= 1u << pair;
+          }
         }
       }
     }
@@ -217,11 +223,12 @@ void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end) {
 
 void MakeLanes(const Model& m, ThreadSplit& split) {
   split.lanes.clear();
-  AppendLanes(m, split, 0, split.triangles_part0_end);
+  std::vector<bool> reached(static_cast<size_t>(m.pattern.num_stored), false);
+  AppendLanes(m, split, 0, split.triangles_part0_end, reached);
   split.lanes_part0_end = static_cast<int>(split.lanes.size());
-  AppendLanes(m, split, split.triangles_part0_end, split.triangles_part1_end);
+  AppendLanes(m, split, split.triangles_part0_end, split.triangles_part1_end, reached);
   split.lanes_part1_end = static_cast<int>(split.lanes.size());
-  AppendLanes(m, split, split.triangles_part1_end, m.num_triangles);
+  AppendLanes(m, split, split.triangles_part1_end, m.num_triangles, reached);
 }
 
 // The split of the vertices and triangles (two threads run its parts at once; one thread
@@ -237,7 +244,6 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   split.part0_end = split.part1_begin = split.vertex_half = nv;
   for (int t = 0; t < m.num_triangles; ++t) split.triangles.push_back(t);
   split.triangles_part0_end = split.triangles_part1_end = m.num_triangles;
-  split.blocks_part0_end = m.pattern.num_stored;
   if (nv < 16) {
     MakeSweepStreams(m, split);
     MakeLanes(m, split);
@@ -273,7 +279,6 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   split.triangles.insert(split.triangles.end(), straddling.begin(), straddling.end());
   split.triangles_part0_end = static_cast<int>(part0.size());
   split.triangles_part1_end = static_cast<int>(part0.size() + part1.size());
-  split.blocks_part0_end = m.pattern.block[m.pattern.diag[split.vertex_half]];
   MakeLanes(m, split);
   return split;
 }

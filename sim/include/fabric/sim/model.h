@@ -90,10 +90,13 @@ struct TriangleLanes {
   // order (0,0), (0,1), (0,2), (1,1), (1,2), (2,2), the 2x2 block of K whose R k R' lands in the
   // stored block (K_ab, or K_ba where v[a] > v[b] and the stored block is the transpose),
   // column-major, and that stored block's index: one contiguous read per triangle instead of
-  // the element's 6x6 K
+  // the element's 6x6 K. Bit p of `first` says that pair p is the first to reach its stored
+  // block in the order the step adds the triangles (the batches in turn, lane by lane), so it
+  // stores instead of adding, and no pass has to clear the blocks first.
   struct Scatter {
     alignas(32) double k[6][4];
     int slot[6];
+    unsigned first = 0;
   };
   Scatter scatter[4];
 };
@@ -124,8 +127,6 @@ struct ThreadSplit {
   std::vector<TriangleLanes> lanes;
   int lanes_part0_end = 0;
   int lanes_part1_end = 0;
-  // the first stored block of row vertex_half: the blocks below it are part 0's to clear
-  int blocks_part0_end = 0;
 };
 
 // Which force terms and features a model was built with: a scene pays only for these.
