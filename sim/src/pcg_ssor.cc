@@ -319,7 +319,7 @@ double GNorm2(const Model& model, const State& state, const Packed& x) noexcept 
 struct Symmetric3 {
   double m00, m01, m02, m11, m12, m22;
 };
-bool InvertSpd(const Symmetric3& m, Symmetric3& inverse) noexcept {
+FABRIC_INLINE bool InvertSpd(const Symmetric3& m, Symmetric3& inverse) noexcept {
   const double c00 = m.m11 * m.m22 - m.m12 * m.m12, c01 = m.m02 * m.m12 - m.m01 * m.m22;
   const double c02 = m.m01 * m.m12 - m.m02 * m.m11;
   const double det = m.m00 * c00 + m.m01 * c01 + m.m02 * c02, minor2 = m.m00 * m.m11 - m.m01 * m.m01;
@@ -348,7 +348,7 @@ void StoreScaled(const Symmetric3& m, double s, PackedBlock& out) noexcept {
 // P_i = ω A_ii⁻¹ and G_i = ((2 - ω) / ω) A_ii of a free vertex (S = I, most of them), with
 // A_ii = c_m K_ii + diagonal_add I, straight from the packed block into the packed results,
 // without 3x3 temporaries; false (and zeros) unless A_ii is positive definite
-bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double omega, double g_scale,
+FABRIC_INLINE bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double omega, double g_scale,
                   PackedBlock& precond, PackedBlock& g) noexcept {
   const double* d = k.data();  // column c, row r at d[4 c + r]; K_ii is symmetric
   const Symmetric3 a{cm * d[0] + diagonal_add, cm * d[4], cm * d[8], cm * d[5] + diagonal_add, cm * d[9],
