@@ -51,6 +51,15 @@ FABRIC_INLINE V4 operator/(V4 a, V4 b) noexcept { return V4(a.lo / b.lo, a.hi / 
 #endif
 
 FABRIC_INLINE V4 Splat(double s) noexcept { return V4{s, s, s, s}; }
+// lane k of v in every lane
+template <int k>
+FABRIC_INLINE V4 Broadcast(V4 v) noexcept {
+#if defined(__AVX2__)
+  return _mm256_permute4x64_pd(v, k * 0x55);
+#else
+  return Splat(v[k]);
+#endif
+}
 
 // lane by lane square root, max and min (where a lane of an argument is NaN, max and min
 // return b's)

@@ -81,10 +81,10 @@ FABRIC_INLINE void RowSums(const SweepView& v, int i, const double* const (&x)[k
     if constexpr (kBackward) {
       const double* a = v.blocks[s.block_mirror[k]].data();
       for (int n = 0; n < kN; ++n) {
-        const double* xj = x[n] + s.block_col[k];
-        c0[n] = MultiplyAdd(Load(a), Splat(xj[0]), c0[n]);
-        c1[n] = MultiplyAdd(Load(a + 4), Splat(xj[1]), c1[n]);
-        c2[n] = MultiplyAdd(Load(a + 8), Splat(xj[2]), c2[n]);
+        const V4 xj = Load(x[n] + s.block_col[k]);
+        c0[n] = MultiplyAdd(Load(a), Broadcast<0>(xj), c0[n]);
+        c1[n] = MultiplyAdd(Load(a + 4), Broadcast<1>(xj), c1[n]);
+        c2[n] = MultiplyAdd(Load(a + 8), Broadcast<2>(xj), c2[n]);
       }
     } else {
       const double* a = v.blocks[k].data();
