@@ -31,21 +31,27 @@ constexpr long kSettleSteps = 300;  // the fingertip is in the cloth by then
 }  // namespace
 
 const char* const kSolveHelp =
-    "fabric-bench solve [--size N] [--steps R] [--quick] [--out DIR]\n"
+    "fabric-bench solve [--size N] [--steps R] [--threads 1|2] [--quick] [--out DIR]\n"
     "  The figure-8 scene at N² vertices (default 32), stepped 300 times (the fingertip in the\n"
     "  cloth), then the next step's linear system solved again from the same warm start: R\n"
     "  rounds (default 30; --quick 5) of 50 solves capped at 2 and 50 capped at 12 iterations,\n"
     "  the PCG tolerance out of reach. The minimum over the rounds of each gives the cost of\n"
     "  one iteration (their difference over the iterations between) and of the fixed part (the\n"
     "  right-hand side, the first residuals and sweeps). To compare two builds, run them one\n"
-    "  after the other several times and compare the minimums.\n"
+    "  after the other several times and compare the minimums. --threads 2: the two-thread\n"
+    "  step's solve.\n"
     "  Writes solve.csv, solve.md.\n";
 
 int RunSolve(const BenchOptions& options, const std::string& command) {
   ClothOptions co;
   co.n = options.size > 0 ? options.size : 32;
   co.tolerance = options.tolerance;
-  auto model = Build(PaperCloth(co));
+  sim::SceneSpec spec = PaperCloth(co);
+  if (Status s = ApplyThreads(spec.solver, options.threads); !s) {
+    std::fprintf(stderr, "error: %s\n", s.error().c_str());
+    return 2;
+  }
+  auto model = Build(spec);
   if (!model) {
     std::fprintf(stderr, "error: %s\n", model.error().c_str());
     return 1;
@@ -96,12 +102,13 @@ int RunSolve(const BenchOptions& options, const std::string& command) {
   const double fixed = best_us[0] - ran[0] * per_iteration;
   const double nv = model->num_vertices;
   CsvWriter csv({"n", "vertices", "rounds", "short_iterations", "short_min_us", "long_iterations", "long_min_us",
-                 "iteration_us", "iteration_ns_per_vertex", "fixed_us"});
+                 "iteration_us", "iteration_ns_per_vertex", "fixed_us", "threads"});
   csv.Row({std::to_string(co.n), std::to_string(model->num_vertices), std::to_string(rounds), std::to_string(ran[0]),
            CsvNumber(best_us[0]), std::to_string(ran[1]), CsvNumber(best_us[1]), CsvNumber(per_iteration),
-           CsvNumber(1000.0 * per_iteration / nv), CsvNumber(fixed)});
+           CsvNumber(1000.0 * per_iteration / nv), CsvNumber(fixed), std::to_string(model->solver.threads)});
   report.Csv("solve.csv", csv);
-  report.Text("The figure-8 scene at " + std::to_string(co.n) + "², the linear system of step " +
+  report.Text("The figure-8 scene at " + std::to_string(co.n) + "² on " + std::to_string(model->solver.threads) +
+              " solver thread(s), the linear system of step " +
               std::to_string(kSettleSteps + 1) + " solved again from its warm start, " + std::to_string(rounds) +
               " rounds of " + std::to_string(kSolvesPerRound) + " solves at each cap (minimum over the rounds):\n\n"
               "| solve | iterations | time |\n|---|---|---|\n"
@@ -109,8 +116,8 @@ int RunSolve(const BenchOptions& options, const std::string& command) {
               "| long | " + std::to_string(ran[1]) + " | " + Micros(best_us[1]) + " |\n\n"
               "One iteration: " + Micros(per_iteration) + " (" + Fixed(1000.0 * per_iteration / nv, 2) +
               " ns a vertex). The fixed part (b, the first residuals and forward sweeps): " + Micros(fixed) + ".\n");
-  std::printf("%d²: iteration %.2f µs, fixed part %.1f µs (solves of %d and %d iterations: %.1f and %.1f µs)\n", co.n,
-              per_iteration, fixed, ran[0], ran[1], best_us[0], best_us[1]);
+  std::printf("%d², %d thread(s): iteration %.2f µs, fixed part %.1f µs (solves of %d and %d iterations: %.1f and %.1f µs)\n",
+              co.n, model->solver.threads, per_iteration, fixed, ran[0], ran[1], best_us[0], best_us[1]);
   return report.Finish() ? 0 : 1;
 }
 
