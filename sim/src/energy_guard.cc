@@ -112,8 +112,11 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
     const ElementLanes el = LoadElements(b);
     const CornerLanes c = GatherCorners(b, x.data());
     // exactly as ComputeForces(kRecompute) computes them, so that the next step can reuse them
-    StoreRotations(b, Polar(el, c), fallback, rotation);
-    e += SumOfLanes(Energies(el, GatherRotations(b, rotation), c, model.elasticity), b.count);
+    const PolarLanes p = Polar(el, c);
+    StoreRotations(b, p, fallback, rotation);
+    // the rotations just stored are p's unless a lane's triangle collapsed (and kept another)
+    const RotationLanes r = AllHaveRotation(p, b.count) ? p.r : GatherRotations(b, rotation);
+    e += SumOfLanes(Energies(el, r, c, model.elasticity), b.count);
   }
   return e;
 }

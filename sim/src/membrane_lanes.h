@@ -70,6 +70,14 @@ inline bool HasRotation(const PolarLanes& p, int lane) noexcept {
          std::isfinite(p.scale[lane]);
 }
 
+// true when each of the first `count` lanes has a rotation: then what StoreRotations stores is p.r
+inline bool AllHaveRotation(const PolarLanes& p, int count) noexcept {
+  for (int lane = 0; lane < count; ++lane) {
+    if (!HasRotation(p, lane)) return false;
+  }
+  return true;
+}
+
 // rotation[t] of each used lane's triangle t: the lane's rotation, or fallback[t] for a collapsed
 // triangle (fallback may be rotation itself: the last rotation is kept)
 void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
