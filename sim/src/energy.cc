@@ -16,7 +16,7 @@ Energies ComputeEnergies(const Model& model, const State& state) {
     for (int k = 0; k < 3; ++k) x.segment<3>(3 * k) = state.x.segment<3>(3 * el.v[k]);
     const Matrix32d R =
         PolarRotation(el, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), state.rotation[t]);
-    e.membrane += MembraneEnergy(el, R, x);
+    e.membrane += MembraneEnergy(el, R, x, model.elasticity);
   }
   return e;
 }

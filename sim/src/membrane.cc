@@ -27,8 +27,7 @@ Eigen::Matrix3d GeometricFromStress(const MembraneElement& e, const Eigen::Vecto
 }  // namespace
 
 Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1,
-                                            const Eigen::Vector3d& X2, const Eigen::Vector3d& warp,
-                                            const Eigen::Matrix3d& elasticity) {
+                                            const Eigen::Vector3d& X2, const Eigen::Vector3d& warp) {
   const Eigen::Vector3d e1 = X1 - X0, e2 = X2 - X0;
   const Eigen::Vector3d normal = e1.cross(e2);
   const double twice_area = normal.norm();
@@ -47,10 +46,14 @@ Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eig
   dm << el.p1, el.p2;
   el.dm_inv = dm.inverse();
   el.area = 0.5 * twice_area;
+  el.slot.fill(-1);
+  return el;
+}
 
+Eigen::Matrix<double, 6, 6> ElementStiffness(const MembraneElement& e, const Eigen::Matrix3d& elasticity) noexcept {
   // strain-displacement matrix B (3x6): shape-function gradients are the rows of dm_inv
-  const Eigen::Vector2d g1 = el.dm_inv.row(0).transpose();
-  const Eigen::Vector2d g2 = el.dm_inv.row(1).transpose();
+  const Eigen::Vector2d g1 = e.dm_inv.row(0).transpose();
+  const Eigen::Vector2d g2 = e.dm_inv.row(1).transpose();
   const Eigen::Vector2d g0 = -(g1 + g2);
   Eigen::Matrix<double, 3, 6> B;
   const Eigen::Vector2d g[3] = {g0, g1, g2};
@@ -59,9 +62,7 @@ Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eig
         0.0, g[k].y(),                         //
         g[k].y(), g[k].x();
   }
-  el.stiffness = el.area * B.transpose() * elasticity * B;
-  el.slot.fill(-1);
-  return el;
+  return e.area * B.transpose() * elasticity * B;
 }
 
 Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
@@ -72,23 +73,26 @@ Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
   return internal::HasRotation(p, 0) ? internal::Lane(p.r, 0) : fallback;
 }
 
-double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept {
+double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x,
+                      const Eigen::Matrix3d& elasticity) noexcept {
   const Eigen::Matrix<double, 6, 1> u = LocalDisplacement(e, R, x);
-  return 0.5 * u.dot(e.stiffness * u);
+  return 0.5 * u.dot(ElementStiffness(e, elasticity) * u);
 }
 
-Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept {
-  const Eigen::Matrix<double, 6, 1> f_local = -(e.stiffness * LocalDisplacement(e, R, x));
+Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x,
+                       const Eigen::Matrix3d& elasticity) noexcept {
+  const Eigen::Matrix<double, 6, 1> f_local = -(ElementStiffness(e, elasticity) * LocalDisplacement(e, R, x));
   Vector9d f;
   for (int k = 0; k < 3; ++k) f.segment<3>(3 * k) = R * f_local.segment<2>(2 * k);
   return f;
 }
 
-Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R) noexcept {
+Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R, const Eigen::Matrix3d& elasticity) noexcept {
+  const Eigen::Matrix<double, 6, 6> stiffness = ElementStiffness(e, elasticity);
   Matrix9d k;
   for (int a = 0; a < 3; ++a) {
     for (int b = 0; b < 3; ++b) {
-      k.block<3, 3>(3 * a, 3 * b) = R * e.stiffness.block<2, 2>(2 * a, 2 * b) * R.transpose();
+      k.block<3, 3>(3 * a, 3 * b) = R * stiffness.block<2, 2>(2 * a, 2 * b) * R.transpose();
     }
   }
   return k;

@@ -201,11 +201,12 @@ void AppendLanes(const Model& m, ThreadSplit& split, int begin, int end, std::ve
       b.g2x[lane] = e.dm_inv(1, 0), b.g2y[lane] = e.dm_inv(1, 1);
       b.p1x[lane] = e.p1.x(), b.p1y[lane] = e.p1.y(), b.p2x[lane] = e.p2.x(), b.p2y[lane] = e.p2.y();
       b.area[lane] = e.area;
+      const Eigen::Matrix<double, 6, 6> stiffness = ElementStiffness(e, m.elasticity);
       int pair = 0;
       for (int a = 0; a < 3; ++a) {
         for (int c = a; c < 3; ++c, ++pair) {
           const bool transposed = e.v[a] > e.v[c];
-          const auto k = e.stiffness.block<2, 2>(2 * (transposed ? c : a), 2 * (transposed ? a : c));
+          const auto k = stiffness.block<2, 2>(2 * (transposed ? c : a), 2 * (transposed ? a : c));
           double* d = b.scatter[lane].k[pair];
           d[0] = k(0, 0), d[1] = k(1, 0), d[2] = k(0, 1), d[3] = k(1, 1);
           const int slot = e.slot[3 * a + c];
@@ -317,7 +318,6 @@ Result<Model> Compile(const SceneSpec& spec) {
   m.grid_ny = spec.mesh.grid_ny;
 
   // membrane elements and lumped areas
-  const Eigen::Matrix3d c = spec.material.ElasticityTensor();
   m.vertex_area.assign(m.num_vertices, 0.0);
   m.elements.reserve(m.num_triangles);
   for (int t = 0; t < m.num_triangles; ++t) {
@@ -325,7 +325,7 @@ Result<Model> Compile(const SceneSpec& spec) {
     const auto& x0 = m.rest_positions[tri[0]];
     const auto& x1 = m.rest_positions[tri[1]];
     const auto& x2 = m.rest_positions[tri[2]];
-    Result<MembraneElement> el = MakeMembraneElement(x0, x1, x2, spec.mesh.warp, c);
+    Result<MembraneElement> el = MakeMembraneElement(x0, x1, x2, spec.mesh.warp);
     if (!el) return Error{"triangle " + std::to_string(t) + ": " + el.error()};
     el->v = tri;
     m.elements.push_back(std::move(el.value()));

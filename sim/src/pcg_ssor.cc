@@ -349,7 +349,7 @@ void StoreScaled(const Symmetric3& m, double s, PackedBlock& out) noexcept {
 // A_ii = c_m K_ii + diagonal_add I, straight from the packed block into the packed results,
 // without 3x3 temporaries; false (and zeros) unless A_ii is positive definite
 FABRIC_INLINE bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal_add, double omega, double g_scale,
-                  PackedBlock& precond, PackedBlock& g) noexcept {
+                                PackedBlock& precond, PackedBlock& g) noexcept {
   const double* d = k.data();  // column c, row r at d[4 c + r]; K_ii is symmetric
   const Symmetric3 a{cm * d[0] + diagonal_add, cm * d[4], cm * d[8], cm * d[5] + diagonal_add, cm * d[9],
                      cm * d[10] + diagonal_add};

@@ -51,8 +51,8 @@ TEST(ComputeForces, FourTrianglesAtATimeGiveThePerTriangleResults) {
     for (int c = 0; c < 3; ++c) x.segment<3>(3 * c) = s.x.segment<3>(3 * e.v[c]);
     const Matrix32d r = PolarRotation(e, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), Matrix32d::Zero());
     EXPECT_LT((r - s.rotation[t]).norm(), 1e-15) << "triangle " << t;
-    const Vector9d f = MembraneForce(e, r, x);
-    const Matrix9d h = MembraneHessian(e, r);
+    const Vector9d f = MembraneForce(e, r, x, m.elasticity);
+    const Matrix9d h = MembraneHessian(e, r, m.elasticity);
     for (int a = 0; a < 3; ++a) {
       force.segment<3>(3 * e.v[a]) += f.segment<3>(3 * a);
       for (int b = 0; b < 3; ++b) k.block<3, 3>(3 * e.v[a], 3 * e.v[b]) += h.block<3, 3>(3 * a, 3 * b);
@@ -134,8 +134,7 @@ TEST(GeometricStiffness, IsTheOutOfPlaneStiffnessOfAStretchedSheet) {
 }
 
 TEST(GeometricStiffness, VanishesUnderCompressionAndStaysPositiveSemidefinite) {
-  const auto tri = MakeMembraneElement({0, 0, 0}, {0.01, 0, 0}, {0.004, 0.008, 0}, Eigen::Vector3d::UnitX(),
-                                       testing::ClothMaterial().ElasticityTensor());
+  const auto tri = MakeMembraneElement({0, 0, 0}, {0.01, 0, 0}, {0.004, 0.008, 0}, Eigen::Vector3d::UnitX());
   ASSERT_TRUE(tri.ok());
   Matrix32d r;
   r << 1, 0, 0, 1, 0, 0;
@@ -162,7 +161,7 @@ TEST(GeometricStiffness, VanishesUnderCompressionAndStaysPositiveSemidefinite) {
 // one of each (GeometricFromStress takes the three cases from one branch-free formula)
 TEST(GeometricStiffness, ClampsTheStressEigenvaluesAtZero) {
   const Eigen::Matrix3d c = testing::ClothMaterial().ElasticityTensor();
-  const auto tri = MakeMembraneElement({0, 0, 0}, {0.01, 0, 0}, {0.004, 0.008, 0}, Eigen::Vector3d::UnitX(), c);
+  const auto tri = MakeMembraneElement({0, 0, 0}, {0.01, 0, 0}, {0.004, 0.008, 0}, Eigen::Vector3d::UnitX());
   ASSERT_TRUE(tri.ok());
   Matrix32d r;
   r << 1, 0, 0, 1, 0, 0;

@@ -52,19 +52,19 @@ TEST(Membrane, ForceIsMinusTheGradientOfTheEnergyWithRotationFrozen) {
   std::mt19937 rng(1);
   const Eigen::Matrix3d c = testing::ClothMaterial().ElasticityTensor();
   for (const Triangle& t : RestTriangles()) {
-    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX(), c);
+    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX());
     ASSERT_TRUE(e.ok());
     for (int trial = 0; trial < 5; ++trial) {
       const Vector9d x = Deform(Stack(t), 0.1, rng);
       const Matrix32d R = Rot(*e, x);
-      const Vector9d f = MembraneForce(*e, R, x);
+      const Vector9d f = MembraneForce(*e, R, x, c);
       Vector9d fd;
       const double h = 1e-7 * (x.segment<3>(3) - x.segment<3>(0)).norm();
       for (int i = 0; i < 9; ++i) {
         Vector9d xp = x, xm = x;
         xp[i] += h;
         xm[i] -= h;
-        fd[i] = -(MembraneEnergy(*e, R, xp) - MembraneEnergy(*e, R, xm)) / (2 * h);
+        fd[i] = -(MembraneEnergy(*e, R, xp, c) - MembraneEnergy(*e, R, xm, c)) / (2 * h);
       }
       EXPECT_LT((fd - f).norm(), 1e-6 * f.norm() + 1e-12) << "f = " << f.transpose() << "\nfd = " << fd.transpose();
     }
@@ -75,18 +75,18 @@ TEST(Membrane, StiffnessIsTheJacobianOfTheForceWithRotationFrozen) {
   std::mt19937 rng(2);
   const Eigen::Matrix3d c = testing::ClothMaterial().ElasticityTensor();
   for (const Triangle& t : RestTriangles()) {
-    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d(1, 0.3, 0), c);
+    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d(1, 0.3, 0));
     ASSERT_TRUE(e.ok());
     const Vector9d x = Deform(Stack(t), 0.2, rng);
     const Matrix32d R = Rot(*e, x);
-    const Matrix9d k = MembraneHessian(*e, R);
+    const Matrix9d k = MembraneHessian(*e, R, c);
     Matrix9d fd;
     const double h = 1e-6 * (x.segment<3>(3) - x.segment<3>(0)).norm();
     for (int i = 0; i < 9; ++i) {
       Vector9d xp = x, xm = x;
       xp[i] += h;
       xm[i] -= h;
-      fd.col(i) = -(MembraneForce(*e, R, xp) - MembraneForce(*e, R, xm)) / (2 * h);
+      fd.col(i) = -(MembraneForce(*e, R, xp, c) - MembraneForce(*e, R, xm, c)) / (2 * h);
     }
     EXPECT_LT((fd - k).norm(), 1e-6 * k.norm());
     EXPECT_LT((k - k.transpose()).norm(), 1e-12 * k.norm());
@@ -100,17 +100,17 @@ TEST(Membrane, IsotropicForceIsTheExactGradientWithTheRotationFollowingX) {
   std::mt19937 rng(3);
   const Eigen::Matrix3d c = Isotropic().ElasticityTensor();
   for (const Triangle& t : RestTriangles()) {
-    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX(), c);
+    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX());
     ASSERT_TRUE(e.ok());
     const Vector9d x = Deform(Stack(t), 0.1, rng);
-    const Vector9d f = MembraneForce(*e, Rot(*e, x), x);
+    const Vector9d f = MembraneForce(*e, Rot(*e, x), x, c);
     Vector9d fd;
     const double h = 1e-7 * (x.segment<3>(3) - x.segment<3>(0)).norm();
     for (int i = 0; i < 9; ++i) {
       Vector9d xp = x, xm = x;
       xp[i] += h;
       xm[i] -= h;
-      fd[i] = -(MembraneEnergy(*e, Rot(*e, xp), xp) - MembraneEnergy(*e, Rot(*e, xm), xm)) / (2 * h);
+      fd[i] = -(MembraneEnergy(*e, Rot(*e, xp), xp, c) - MembraneEnergy(*e, Rot(*e, xm), xm, c)) / (2 * h);
     }
     EXPECT_LT((fd - f).norm(), 1e-5 * f.norm());
   }
@@ -121,7 +121,7 @@ TEST(Membrane, RigidMotionsGiveNoForceAndNoEnergy) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const Triangle& t : RestTriangles()) {
-    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX(), c);
+    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX());
     ASSERT_TRUE(e.ok());
     for (int trial = 0; trial < 10; ++trial) {
       const Eigen::Matrix3d q =
@@ -130,16 +130,16 @@ TEST(Membrane, RigidMotionsGiveNoForceAndNoEnergy) {
       Vector9d x;
       for (int k = 0; k < 3; ++k) x.segment<3>(3 * k) = q * t.X[k] + shift;
       const Matrix32d R = Rot(*e, x);
-      const double scale = e->stiffness.norm() * (t.X[1] - t.X[0]).norm();
-      EXPECT_LT(MembraneForce(*e, R, x).norm(), 1e-10 * scale);
-      EXPECT_LT(MembraneEnergy(*e, R, x), 1e-20);
+      const double scale = ElementStiffness(*e, c).norm() * (t.X[1] - t.X[0]).norm();
+      EXPECT_LT(MembraneForce(*e, R, x, c).norm(), 1e-10 * scale);
+      EXPECT_LT(MembraneEnergy(*e, R, x, c), 1e-20);
     }
   }
 }
 
 TEST(Membrane, RotationTakesTheRestFrameToTheDeformedTriangle) {
   const Triangle t = RestTriangles()[0];
-  auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX(), Eigen::Matrix3d::Identity());
+  auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d::UnitX());
   ASSERT_TRUE(e.ok());
   const Eigen::Matrix3d q = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 0.5, 1).normalized()).toRotationMatrix();
   Vector9d x;
@@ -196,7 +196,7 @@ TEST(Membrane, OnePassForceAndGeometricStiffnessEqualTheSeparateFunctions) {
   std::mt19937 rng(11);
   const Eigen::Matrix3d c = testing::ClothMaterial().ElasticityTensor();
   for (const Triangle& t : RestTriangles()) {
-    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d(1.0, 0.3, 0.0), c);
+    auto e = MakeMembraneElement(t.X[0], t.X[1], t.X[2], Eigen::Vector3d(1.0, 0.3, 0.0));
     ASSERT_TRUE(e.ok());
     for (double amount : {0.01, 0.2}) {
       const Vector9d x = Deform(Stack(t), amount, rng);
@@ -204,7 +204,7 @@ TEST(Membrane, OnePassForceAndGeometricStiffnessEqualTheSeparateFunctions) {
       Vector9d f;
       Eigen::Matrix3d g;
       MembraneForceAndGeometric(*e, r, x, c, f, &g);
-      const Vector9d f_ref = MembraneForce(*e, r, x);
+      const Vector9d f_ref = MembraneForce(*e, r, x, c);
       const Eigen::Matrix3d g_ref = MembraneGeometricStiffness(*e, r, x, c);
       EXPECT_LT((f - f_ref).norm(), 1e-12 * f_ref.norm());
       EXPECT_LT((g - g_ref).norm(), 1e-12 * (g_ref.norm() + 1e-30));

@@ -18,8 +18,12 @@ using Matrix32d = Eigen::Matrix<double, 3, 2>;
 
 // Builds the rest data of a triangle (no slots). Fails on a degenerate triangle.
 Result<MembraneElement> MakeMembraneElement(const Eigen::Vector3d& X0, const Eigen::Vector3d& X1,
-                                            const Eigen::Vector3d& X2, const Eigen::Vector3d& warp,
-                                            const Eigen::Matrix3d& elasticity);
+                                            const Eigen::Vector3d& X2, const Eigen::Vector3d& warp);
+
+// K = A B' C B, the triangle's local 2D stiffness (6x6, N/m) for the elasticity C (Voigt, N/m).
+// Computed when asked, not stored: the step's scatter keeps the blocks it needs
+// (TriangleLanes::Scatter), and the element stays small.
+Eigen::Matrix<double, 6, 6> ElementStiffness(const MembraneElement& e, const Eigen::Matrix3d& elasticity) noexcept;
 
 // Rotation of the polar decomposition F = R S (R 3x2 with orthonormal columns). For a
 // collapsed triangle it returns `fallback`.
@@ -28,9 +32,12 @@ Matrix32d PolarRotation(const MembraneElement& e, const Eigen::Vector3d& x0,
                         const Matrix32d& fallback) noexcept;
 
 // x is the triangle's positions stacked (x0, x1, x2).
-double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept;
-Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x) noexcept;
-Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R) noexcept;  // R̄ K R̄'
+double MembraneEnergy(const MembraneElement& e, const Matrix32d& R, const Vector9d& x,
+                      const Eigen::Matrix3d& elasticity) noexcept;
+Vector9d MembraneForce(const MembraneElement& e, const Matrix32d& R, const Vector9d& x,
+                       const Eigen::Matrix3d& elasticity) noexcept;
+Matrix9d MembraneHessian(const MembraneElement& e, const Matrix32d& R,
+                         const Eigen::Matrix3d& elasticity) noexcept;  // R̄ K R̄'
 
 // The initial-stress (geometric) stiffness that the frozen rotation leaves out: a stretched
 // membrane resists being pushed sideways, like a taut string (T / l). With the co-rotated

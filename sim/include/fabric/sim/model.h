@@ -23,7 +23,6 @@ struct MembraneElement {
                                 // (vertex 0 at the origin, x along the projected warp), m
   Eigen::Matrix2d dm_inv;       // inverse of D_m = [p1, p2]
   double area = 0.0;            // rest area, m²
-  Eigen::Matrix<double, 6, 6> stiffness;  // K = A B' C B, local 2D stiffness, N/m
   std::array<int, 9> slot;      // stored block of vertex pair (a, b) at index 3 a + b (the
                                 // block (v[a], v[b]) itself if v[a] <= v[b], else its transpose)
 };
