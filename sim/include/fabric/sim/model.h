@@ -88,8 +88,8 @@ struct TriangleLanes {
   // The stiffness blocks' scatter, lane by lane: for each corner pair (a, b) with a <= b in the
   // order (0,0), (0,1), (0,2), (1,1), (1,2), (2,2), the 2x2 block of K whose R k R' lands in the
   // stored block (K_ab, or K_ba where v[a] > v[b] and the stored block is the transpose),
-  // column-major, and that stored block's index: one contiguous read per triangle instead of
-  // the element's 6x6 K. Bit p of `first` says that pair p is the first to reach its stored
+  // column-major, and that stored block's index: one contiguous read per triangle (the element
+  // keeps no K: ElementStiffness in membrane.h). Bit p of `first` says that pair p is the first to reach its stored
   // block in the order the step adds the triangles (the batches in turn, lane by lane), so it
   // stores instead of adding, and no pass has to clear the blocks first.
   struct Scatter {
