@@ -38,14 +38,15 @@ void CompleteRhs(const Model& model, State& state) noexcept {
 
 void ComputeReactions(const Model& model, State& state) noexcept {
   const double inv_h = 1.0 / model.dt;
-  for (int i = 0; i < model.num_vertices; ++i) {
-    if (state.filter[i] == FilterKind::kFree) {
-      state.reaction.segment<3>(3 * i).setZero();
-      continue;
-    }
+  state.reaction.setZero();
+  // only pinned and contact vertices are constrained (a pinned vertex never takes a contact)
+  auto constrained = [&](int i) {
+    if (state.filter[i] == FilterKind::kFree) return;
     const Eigen::Vector3d residual = SystemRow(model, state, state.dv, i) - state.rhs.segment<3>(3 * i);
     state.reaction.segment<3>(3 * i) = inv_h * (residual - Filtered(state, i, residual));
-  }
+  };
+  for (int i : model.pinned) constrained(i);
+  for (int i : state.contact_vertices) constrained(i);
 }
 
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
