@@ -115,12 +115,12 @@ bool CholmodSolver::Solve(const Model& model, State& state) {
     return false;  // not positive definite
   }
   // rhs' = S (b - A (I - S) z)
-  Eigen::VectorXd zc = state.z;
-  internal::ApplyComplementFilter(state, zc);
+  Eigen::VectorXd zc(n);
+  internal::PrescribedChange(model, state, zc);
   Eigen::VectorXd az(n);
   internal::MultiplySystem(model, state, zc, az);
   Eigen::VectorXd rhs = state.rhs - az;
-  internal::ApplyFilter(state, rhs);
+  internal::ApplyFilter(model, state, rhs);
 
   cholmod_dense* b = cholmod_allocate_dense(n, 1, n, CHOLMOD_REAL, &im.common);
   std::copy(rhs.data(), rhs.data() + n, static_cast<double*>(b->x));
@@ -128,7 +128,7 @@ bool CholmodSolver::Solve(const Model& model, State& state) {
   bool ok = y != nullptr;
   if (ok) {
     state.dv = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(y->x), n);
-    internal::ApplyFilter(state, state.dv);
+    internal::ApplyFilter(model, state, state.dv);
     state.dv += zc;
     cholmod_free_dense(&y, &im.common);
   }

@@ -438,8 +438,8 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
 
   // the prescribed part q = (I - S) z;  dv = S dv_warm + q
   Eigen::VectorXd& q = state.pcg_q;
-  PrescribedChange(state, q);
-  ApplyFilter(state, dv);
+  PrescribedChange(model, state, q);
+  ApplyFilter(model, state, dv);
   dv += q;
   // b = impulse - (A - M) v0, and r = S (b - A dv) into t
   RhsAndResidual(model, state, dv, p, u, t);

@@ -217,7 +217,7 @@ StepStatus GuardEnergy(const Model& model, State& state, double e0, double e0_sc
   const double target = e0 + work + allowance;
   Eigen::VectorXd& u = state.trial_dv;  // scratch
   u = state.v + state.dv;
-  internal::ApplyFilter(state, u);
+  internal::ApplyFilter(model, state, u);
   auto trial_at = [&](double s) {
     state.trial_v = state.v + state.dv - (1.0 - s) * u;
     state.trial_x = state.x + model.dt * state.trial_v;

@@ -39,14 +39,10 @@ void CompleteRhs(const Model& model, State& state) noexcept {
 void ComputeReactions(const Model& model, State& state) noexcept {
   const double inv_h = 1.0 / model.dt;
   state.reaction.setZero();
-  // only pinned and contact vertices are constrained (a pinned vertex never takes a contact)
-  auto constrained = [&](int i) {
-    if (state.filter[i] == FilterKind::kFree) return;
+  ForEachConstrained(model, state, [&](int i) {
     const Eigen::Vector3d residual = SystemRow(model, state, state.dv, i) - state.rhs.segment<3>(3 * i);
     state.reaction.segment<3>(3 * i) = inv_h * (residual - Filtered(state, i, residual));
-  };
-  for (int i : model.pinned) constrained(i);
-  for (int i : state.contact_vertices) constrained(i);
+  });
 }
 
 void MultiplySystem(const Model& model, const State& state, const Eigen::VectorXd& x,
@@ -59,22 +55,16 @@ void MultiplySystem(const Model& model, const State& state, const Eigen::VectorX
 }
 
 
-void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept {
-  const int nv = static_cast<int>(state.filter.size());
-  for (int i = 0; i < nv; ++i) x.segment<3>(3 * i) = Filtered(state, i, x.segment<3>(3 * i));
+void ApplyFilter(const Model& model, const State& state, Eigen::VectorXd& x) noexcept {
+  ForEachConstrained(model, state, [&](int i) { x.segment<3>(3 * i) = Filtered(state, i, x.segment<3>(3 * i)); });
 }
 
-void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept {
-  const int nv = static_cast<int>(state.filter.size());
-  for (int i = 0; i < nv; ++i) {
-    const Eigen::Vector3d xi = x.segment<3>(3 * i);
-    x.segment<3>(3 * i) = xi - Filtered(state, i, xi);
-  }
-}
-
-void PrescribedChange(const State& state, Eigen::VectorXd& q) noexcept {
-  q = state.z;
-  ApplyComplementFilter(state, q);
+void PrescribedChange(const Model& model, const State& state, Eigen::VectorXd& q) noexcept {
+  q.setZero();
+  ForEachConstrained(model, state, [&](int i) {
+    const Eigen::Vector3d zi = state.z.segment<3>(3 * i);
+    q.segment<3>(3 * i) = zi - Filtered(state, i, zi);
+  });
 }
 
 void ZeroGuessResidual(const Model& model, const State& state, const Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept {
@@ -98,7 +88,7 @@ void ZeroGuessResidual(const Model& model, const State& state, const Eigen::Vect
       b.segment<3>(3 * kb.col[k]) -= (state.bending_coeff * kb.value[k]) * qj;
     }
   }
-  ApplyFilter(state, b);
+  ApplyFilter(model, state, b);
 }
 
 bool BuildBlockJacobi(const Model& model, State& state) noexcept {
@@ -127,7 +117,7 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
   Eigen::VectorXd& s = state.pcg_s;
 
   // the residual of a zero guess, S (b - A (I - S) z), the reference of the tolerance (StopThreshold)
-  PrescribedChange(state, q);
+  PrescribedChange(model, state, q);
   ZeroGuessResidual(model, state, q, s);
   // δ0 = b'' P b';  dv = S y0 + (I - S) z
   const double delta0 = ParallelSum(state, nv, [&](int begin, int end) {
@@ -135,7 +125,7 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
     for (int i = begin; i < end; ++i) d += s.segment<3>(3 * i).dot(state.precond[i] * s.segment<3>(3 * i));
     return d;
   });
-  ApplyFilter(state, dv);
+  ApplyFilter(model, state, dv);
   dv += q;
 
   // r = S (b - A dv);  c = S P r;  δ = r'c

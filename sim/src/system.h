@@ -137,17 +137,28 @@ inline Eigen::Vector3d SystemRow(const Model& model, const State& state, const E
   return Unpack(y);
 }
 
-// q = (I - S) z, the prescribed velocity change
-void PrescribedChange(const State& state, Eigen::VectorXd& q) noexcept;
+// Calls f(i) for each vertex whose filter is not free. Only pins and contacts constrain a
+// vertex (ResetFilterToPins, then the contacts, and a pinned vertex takes no contact), so the
+// filters' passes and the reactions visit these lists instead of every vertex.
+template <typename F>
+inline void ForEachConstrained(const Model& model, const State& state, F&& f) noexcept {
+  for (int i : model.pinned) {
+    if (state.filter[i] != FilterKind::kFree) f(i);
+  }
+  for (int i : state.contact_vertices) {
+    if (state.filter[i] != FilterKind::kFree) f(i);
+  }
+}
+
+// q = (I - S) z, the prescribed velocity change (zero on the free vertices)
+void PrescribedChange(const Model& model, const State& state, Eigen::VectorXd& q) noexcept;
 // b' = S (b - A q), the residual of a zero guess, from q = (I - S) z. A q is taken column by
 // column at the few vertices with a prescribed change (the contacts), not as a product over the
 // whole cloth.
 void ZeroGuessResidual(const Model& model, const State& state, const Eigen::VectorXd& q, Eigen::VectorXd& b) noexcept;
 
-// x <- S x, per vertex
-void ApplyFilter(const State& state, Eigen::VectorXd& x) noexcept;
-// x <- (I - S) x, per vertex
-void ApplyComplementFilter(const State& state, Eigen::VectorXd& x) noexcept;
+// x <- S x, per vertex (a free vertex's S is I: only the constrained ones change)
+void ApplyFilter(const Model& model, const State& state, Eigen::VectorXd& x) noexcept;
 
 // The PCG's stopping threshold on δ = r' M⁻¹ r: the tolerance relative to δ0, the zero guess's
 // (as in Baraff & Witkin: a good warm start then needs few iterations instead of having to
