@@ -3,6 +3,7 @@
 #include "fabric/sim/contact.h"
 
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -223,6 +224,56 @@ TEST(Contact, FrictionDragsAgainstAStroke) {
   // can hold up to mu_s N before it slips
   EXPECT_GT(without.drag - with.drag, 0.25 * 0.5 * with.normal);
   EXPECT_LT(without.drag - with.drag, 1.5 * 0.5 * with.normal);
+}
+
+// The filter passes and the reactions visit the pins and the contact vertices only
+// (ForEachConstrained in sim/src/system.h): every step, no other vertex may have a filter other
+// than free, and no pinned vertex may be in contact. A stroke over a pinned cloth and a pinch.
+void ExpectOnlyPinsAndContactsConstrained(const Model& m, State& s, int steps) {
+  int constrained_steps = 0;
+  for (int k = 0; k < steps; ++k) {
+    SetFingersFromPaths(m, s);
+    Step(m, s);
+    std::vector<char> listed(static_cast<size_t>(m.num_vertices), 0);
+    for (int i : s.contact_vertices) {
+      EXPECT_FALSE(m.is_pinned[i]) << "pinned vertex " << i << " in contact, step " << k;
+      listed[i] = 1;
+    }
+    for (int i = 0; i < m.num_vertices; ++i) {
+      if (s.filter[i] == FilterKind::kFree) continue;
+      EXPECT_TRUE(m.is_pinned[i] || listed[i]) << "vertex " << i << " constrained outside the lists, step " << k;
+    }
+    if (!s.contact_vertices.empty()) ++constrained_steps;
+  }
+  EXPECT_GT(constrained_steps, 0);  // the fingers did touch the cloth
+}
+
+TEST(Contact, OnlyPinsAndContactsLeaveTheFilterFree) {
+  {
+    auto spec = testing::GridScene(0.2, 0.2, 17, 17, testing::ClothMaterial(true));
+    PinGridEdges(spec, {GridEdge::kXMinus, GridEdge::kYMinus});
+    spec.dt = 0.001;
+    FingerSpec f = Finger("index", {0.06, 0.06, 0.02}, 0.4);
+    f.path = {{0.0, {0.06, 0.06, 0.02}}, {0.1, {0.06, 0.06, -0.01}}, {0.3, {0.14, 0.06, -0.01}}};
+    spec.fingers = {f};
+    const Model m = testing::CompileOrDie(spec);
+    State s = MakeState(m);
+    ExpectOnlyPinsAndContactsConstrained(m, s, 300);
+  }
+  {
+    auto spec = testing::GridScene(0.04, 0.04, 9, 9, testing::ClothMaterial(true));
+    PinGridEdges(spec, {GridEdge::kYPlus});
+    spec.gravity = {0.0, -9.81, 0.0};
+    spec.dt = 0.002;
+    const double r = 0.008, overlap = 0.0005;
+    FingerSpec index = Finger("index", {0.02, 0.02, r - overlap / 2}, 0.5);
+    FingerSpec thumb = Finger("thumb", {0.02, 0.02, -(r - overlap / 2)}, 0.5);
+    index.grip = thumb.grip = 1.0;
+    spec.fingers = {index, thumb};
+    const Model m = testing::CompileOrDie(spec);
+    State s = MakeState(m);
+    ExpectOnlyPinsAndContactsConstrained(m, s, 200);
+  }
 }
 
 }  // namespace
