@@ -122,6 +122,17 @@ std::vector<Setting> Sweeps(std::vector<int> ns, int n0, std::vector<double> dts
   return s;
 }
 
+// The figure-8 cloth (PaperCloth) at n² vertices, time step dt and PCG tolerance tol
+sim::SceneSpec FigureEightCloth(int n, double dt, double tol, bool finger, int max_iterations = 100) {
+  ClothOptions co;
+  co.n = n;
+  co.dt = dt;
+  co.tolerance = tol;
+  co.finger = finger;
+  co.max_iterations = max_iterations;
+  return PaperCloth(co);
+}
+
 }  // namespace
 
 int RunAccuracy(const BenchOptions& options, const std::string& command) {
@@ -173,14 +184,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       }
       return p;
     };
-    auto scene = [](int n, double dt, double tol) {
-      ClothOptions co;
-      co.n = n;
-      co.dt = dt;
-      co.tolerance = tol;
-      co.finger = false;
-      return PaperCloth(co);
-    };
+    auto scene = [](int n, double dt, double tol) { return FigureEightCloth(n, dt, tol, false); };
     Case c;
     c.name = "dynamic";
     c.title = "Falling cloth (figure-8 scene): position error after " + Fixed(duration, 2) + " s";
@@ -295,25 +299,18 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
   {
     const double begin = 0.5, end = q ? 0.7 : 1.5;  // in contact: pressed by 0.5 s, stroking to 1.5 s
     const int n0 = 32;
+    // the force on the fingertip at every step of the stroke
     auto forces = [=](const sim::Model& model, Outcome* o) {
-      auto f = std::make_shared<std::vector<Eigen::Vector3d>>();
+      std::vector<Eigen::Vector3d> f;
       *o = Simulate(
           model, end,
           [&](const sim::State& s) {
-            if (s.time > begin + 1e-9) f->push_back(s.fingers[0].force);
+            if (s.time > begin + 1e-9) f.push_back(s.fingers[0].force);
           },
           nullptr);
       return f;
     };
-    auto scene = [](double dt, double tol, int max_iterations) {
-      ClothOptions co;
-      co.n = n0;
-      co.dt = dt;
-      co.tolerance = tol;
-      co.max_iterations = max_iterations;
-      return PaperCloth(co);
-    };
-    auto reference = std::make_shared<std::shared_ptr<std::vector<Eigen::Vector3d>>>();
+    auto reference = std::make_shared<std::vector<Eigen::Vector3d>>();
     Case c;
     c.name = "stroke";
     c.title = "Fingertip stroke (figure-8 scene, 32²): finger force error against a tight solve";
@@ -324,7 +321,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     for (double tol : q ? std::vector<double>{1e-1, 1e-3} : std::vector<double>{1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4})
       c.settings.push_back({"tolerance", n0, 1e-3, tol});
     c.prepare = [=]() {
-      sim::SceneSpec spec = scene(1e-3, 1e-9, 20000);
+      sim::SceneSpec spec = FigureEightCloth(n0, 1e-3, 1e-9, true, 20000);
       spec.solver.velocity_tolerance = 1e-12;
       auto model = Build(spec);
       if (!model) return;
@@ -332,14 +329,14 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       *reference = forces(*model, &o);
     };
     c.run = [=](const Setting& s) {
-      auto model = Build(scene(s.dt, s.tol, 100));  // the real-time cap
-      if (!model || !*reference) return Outcome{};
+      auto model = Build(FigureEightCloth(n0, s.dt, s.tol, true));  // the real-time cap, 100
+      if (!model || reference->empty()) return Outcome{};
       Outcome o;
-      const auto f = forces(*model, &o);
-      const std::vector<Eigen::Vector3d>& r = **reference;
-      if (f->size() != r.size() || r.empty()) return o;
+      const std::vector<Eigen::Vector3d> f = forces(*model, &o);
+      const std::vector<Eigen::Vector3d>& r = *reference;
+      if (f.size() != r.size()) return o;
       double err = 0.0, norm = 0.0;
-      for (size_t k = 0; k < r.size(); ++k) err += ((*f)[k] - r[k]).squaredNorm(), norm += r[k].squaredNorm();
+      for (size_t k = 0; k < r.size(); ++k) err += (f[k] - r[k]).squaredNorm(), norm += r[k].squaredNorm();
       o.error = std::sqrt(err / norm);
       return o;
     };
