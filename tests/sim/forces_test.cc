@@ -62,6 +62,29 @@ TEST(ComputeForces, FourTrianglesAtATimeGiveThePerTriangleResults) {
   EXPECT_LT((AssembledStiffness(m, s) - k).norm(), 1e-12 * k.norm());
 }
 
+// Each call writes the stiffness blocks anew: the first triangle to reach a block stores it
+// (TriangleLanes::Scatter::first), so nothing of the call before may be left in them, on one
+// thread or two
+TEST(ComputeForces, BlocksHoldOnlyTheLastCallsStiffness) {
+  for (int threads : {1, 2}) {
+    auto spec = testing::GridScene(0.2, 0.2, 17, 17, testing::ClothMaterial(false));
+    spec.solver.threads = threads;
+    const Model m = testing::CompileOrDie(spec);
+    State once = MakeState(m), twice = MakeState(m);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n(0.0, 5e-3);
+    for (int i = 0; i < twice.x.size(); ++i) twice.x[i] += n(rng);
+    ComputeForces(m, twice, RotationUpdate::kRecompute, Tangent::kWithGeometric);  // another state first
+    for (int i = 0; i < once.x.size(); ++i) once.x[i] += n(rng);
+    twice.x = once.x;
+    ComputeForces(m, once, RotationUpdate::kRecompute, Tangent::kWithGeometric);
+    ComputeForces(m, twice, RotationUpdate::kRecompute, Tangent::kWithGeometric);
+    const Eigen::MatrixXd k = AssembledStiffness(m, once);
+    EXPECT_LT((AssembledStiffness(m, twice) - k).norm(), 1e-14 * k.norm()) << threads << " thread(s)";
+    EXPECT_LT((twice.force - once.force).norm(), 1e-14 * once.force.norm()) << threads << " thread(s)";
+  }
+}
+
 class AssembledJacobian : public ::testing::TestWithParam<bool> {};
 
 TEST_P(AssembledJacobian, MatchesFiniteDifferencesOfTheTotalForce) {
