@@ -38,6 +38,10 @@ namespace {
 // is three multiply-adds of whole registers, and a bending entry one.
 using Packed = std::vector<Packed3>;
 
+// BestInPlane: a Gram determinant below this fraction of its diagonal's product means the two
+// directions are (nearly) parallel, and the plane is no plane
+constexpr double kPlaneConditioning = 1e-10;
+
 // What a sweep row reads, as raw pointers and values: the compiler keeps them in registers or
 // one load away. (Reached through Model and State, they were reloaded for every row, and with
 // two interleaved rows the sweep spent as many instructions on that as on its products.)
@@ -258,30 +262,38 @@ void ForwardSweeps(const Model& model, const State& state, const Packed& src, Pa
 // with x and v0 packed into scratch_x and scratch_v first. A's off-diagonal blocks are the
 // sweeps' (just made by BuildSsor, so still in cache, and without a block index to chase), its
 // diagonal block c_m K_ii + (m_i + c_b K_b,ii) I.
+//
+// With a direction d (kDirection), also Â d = S A d (d in range(S)) into ad, d packed into
+// scratch_d first, the blocks loaded once for all three vectors.
+template <bool kDirection>
 void RhsAndResidual(const Model& model, State& state, const Eigen::VectorXd& x, Packed& scratch_x,
-                    Packed& scratch_v, Packed& out) noexcept {
+                    Packed& scratch_v, Packed& out, const Eigen::VectorXd* d, Packed* scratch_d,
+                    Eigen::VectorXd* ad) noexcept {
   const int nv = model.num_vertices;
   ParallelFor(state, nv, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
       Store(scratch_x[i], Load3(x.data() + 3 * i));
       Store(scratch_v[i], Load3(state.v.data() + 3 * i));
+      if constexpr (kDirection) Store((*scratch_d)[i], Load3(d->data() + 3 * i));
     }
   });
   const SweepView s = ViewOf(model, state);
   const bool bending = model.components.bending;
   const double cm = state.membrane_coeff;
-  const double* const vectors[2] = {scratch_x.data()->data(), scratch_v.data()->data()};
+  constexpr int kN = kDirection ? 3 : 2;
+  const double* vectors[kN] = {scratch_x.data()->data(), scratch_v.data()->data()};
+  if constexpr (kDirection) vectors[2] = scratch_d->data()->data();
   ParallelFor(state, nv, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
       const V4 xi = Load(scratch_x[i]), vi = Load(scratch_v[i]);
       const PackedBlock& kii = state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
-      V4 lower[2], upper[2];
+      V4 lower[kN], upper[kN];
       if (bending) {
-        RowSums<true, false, 2>(s, i, vectors, lower);
-        RowSums<true, true, 2>(s, i, vectors, upper);
+        RowSums<true, false, kN>(s, i, vectors, lower);
+        RowSums<true, true, kN>(s, i, vectors, upper);
       } else {
-        RowSums<false, false, 2>(s, i, vectors, lower);
-        RowSums<false, true, 2>(s, i, vectors, upper);
+        RowSums<false, false, kN>(s, i, vectors, lower);
+        RowSums<false, true, kN>(s, i, vectors, upper);
       }
       // DiagonalAdd's bending part, with the flag hoisted out of the loop (a helper that reads
       // the flag row by row cost this pass 2 % more instructions, 7.03 M against 6.89 M in
@@ -292,11 +304,77 @@ void RhsAndResidual(const Model& model, State& state, const Eigen::VectorXd& x, 
       Store3(state.rhs.data() + 3 * i, bi);
       const V4 ax = model.mass[i] * xi + (kb_ii * xi + cm * Times(kii, xi)) + (lower[0] + upper[0]);
       const V4 ri = bi - ax;
-      if (state.filter[i] == FilterKind::kFree) {
+      const bool free = state.filter[i] == FilterKind::kFree;
+      if (free) {
         Store(out[i], ri);
       } else {
         out[i] = Pack(Filtered(state, i, Unpack(ri)));
       }
+      if constexpr (kDirection) {
+        const V4 di = Load((*scratch_d)[i]);
+        const V4 a_d = model.mass[i] * di + (kb_ii * di + cm * Times(kii, di)) + (lower[2] + upper[2]);
+        if (free) {
+          Store3(ad->data() + 3 * i, a_d);
+        } else {
+          ad->segment<3>(3 * i) = Filtered(state, i, Unpack(a_d));
+        }
+      }
+    }
+  });
+}
+
+// The PCG's start in span{y1, d} (y1 = S dv_last, the last step's change, and d = S dv_warm - y1,
+// the warm start's extrapolation), with the coefficients c that minimise the energy norm of
+// the error, ½ y'Ây - y'b', over that plane (a Galerkin projection, the warm start itself being
+// c = (1, 1)): the predictor's direction scaled where the motion turned or stopped (after a
+// contact changed, its extrapolation can be worse than none). Needs Â y1 and Â d: with
+// Â (y1 + d) = b' - r (r the warm start's residual), only Â d is a product of its own.
+// Returns false (keep the warm start) where the plane's 2 x 2 Gram matrix is singular or
+// not finite (d = 0, y1 = 0 after a rejected step, or d parallel to y1).
+struct StartPlane {
+  double c1 = 1.0, c2 = 1.0;
+};
+bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& dv, const Eigen::VectorXd& q,
+                 const Eigen::VectorXd& d, const Eigen::VectorXd& ad, const Eigen::VectorXd& b0, const Packed& r,
+                 StartPlane& plane) noexcept {
+  struct Dots {
+    double a11 = 0, a12 = 0, a22 = 0, f1 = 0, f2 = 0;
+  };
+  Dots part[2];
+  ParallelFor(state, model.num_vertices, [&](int begin, int end, int k) {
+    V4 a11 = {}, a12 = {}, a22 = {}, f1 = {}, f2 = {};
+    for (int i = begin; i < end; ++i) {
+      const V4 di = Load3(d.data() + 3 * i), adi = Load3(ad.data() + 3 * i), bi = Load3(b0.data() + 3 * i);
+      const V4 y1 = (Load3(dv.data() + 3 * i) - Load3(q.data() + 3 * i)) - di;
+      const V4 ay1 = (bi - Load(r[i])) - adi;
+      a11 = MultiplyAdd(y1, ay1, a11);
+      a12 = MultiplyAdd(y1, adi, a12);
+      a22 = MultiplyAdd(di, adi, a22);
+      f1 = MultiplyAdd(y1, bi, f1);
+      f2 = MultiplyAdd(di, bi, f2);
+    }
+    part[k] = {Sum(a11), Sum(a12), Sum(a22), Sum(f1), Sum(f2)};
+  });
+  const Dots g{part[0].a11 + part[1].a11, part[0].a12 + part[1].a12, part[0].a22 + part[1].a22,
+               part[0].f1 + part[1].f1, part[0].f2 + part[1].f2};
+  const double det = g.a11 * g.a22 - g.a12 * g.a12;
+  if (!(g.a11 > 0.0) || !(g.a22 > 0.0) || !(det > kPlaneConditioning * g.a11 * g.a22)) return false;
+  plane.c1 = (g.f1 * g.a22 - g.f2 * g.a12) / det;
+  plane.c2 = (g.a11 * g.f2 - g.a12 * g.f1) / det;
+  return std::isfinite(plane.c1) && std::isfinite(plane.c2);
+}
+
+// dv = q + c1 y1 + c2 d and its residual r = b' - c1 Â y1 - c2 Â d = (1 - c1) b' + c1 r + (c1 - c2) Â d
+void MoveToPlane(const Model& model, const State& state, const StartPlane& c, Eigen::VectorXd& dv,
+                 const Eigen::VectorXd& q, const Eigen::VectorXd& d, const Eigen::VectorXd& ad,
+                 const Eigen::VectorXd& b0, Packed& r) noexcept {
+  ParallelFor(state, model.num_vertices, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      const V4 di = Load3(d.data() + 3 * i), qi = Load3(q.data() + 3 * i);
+      const V4 y1 = (Load3(dv.data() + 3 * i) - qi) - di;
+      Store3(dv.data() + 3 * i, qi + (c.c1 * y1 + c.c2 * di));
+      Store(r[i], (1.0 - c.c1) * Load3(b0.data() + 3 * i) + c.c1 * Load(r[i]) +
+                      (c.c1 - c.c2) * Load3(ad.data() + 3 * i));
     }
   });
 }
@@ -440,12 +518,29 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   Eigen::VectorXd& q = state.pcg_q;
   PrescribedChange(model, state, q);
   ApplyFilter(model, state, dv);
+  // the warm start's extrapolation d = S dv_warm - S dv_last (BestInPlane)
+  const bool plane = model.solver.warm_start;
+  Eigen::VectorXd& direction = state.pcg_r;
+  Eigen::VectorXd& a_direction = state.pcg_c;
+  if (plane) {
+    direction = state.dv_before;
+    ApplyFilter(model, state, direction);
+    direction = dv - direction;
+  }
   dv += q;
-  // b = impulse - (A - M) v0, and r = S (b - A dv) into t
-  RhsAndResidual(model, state, dv, p, u, t);
+  // b = impulse - (A - M) v0, and r = S (b - A dv) into t (and Â d)
+  if (plane) {
+    RhsAndResidual<true>(model, state, dv, p, u, t, &direction, &r, &a_direction);
+  } else {
+    RhsAndResidual<false>(model, state, dv, p, u, t, nullptr, nullptr, nullptr);
+  }
   // b' = S (b - A q), the residual of a zero guess, into p
   Eigen::VectorXd& b0 = state.pcg_s;
   ZeroGuessResidual(model, state, q, b0);
+  StartPlane c;
+  if (plane && BestInPlane(model, state, dv, q, direction, a_direction, b0, t, c)) {
+    MoveToPlane(model, state, c, dv, q, direction, a_direction, b0, t);
+  }
   for (int i = 0; i < nv; ++i) Store(p[i], Load3(b0.data() + 3 * i));
   // r̃ = E⁻¹ r, and r̃ of the zero guess into u: δ0 = b'' M⁻¹ b'
   ForwardSweeps(model, state, t, r, p, u);

@@ -52,7 +52,7 @@ TEST(Allocation, TheEnergyGuardAndTheContactBoundsAllocateNothing) {
     long steps;
   };
   constexpr double tol = 1e-3;  // fabric-bench's PCG tolerance
-  const Case cases[] = {{bench::BadMeshCell(1e-5, false, tol, 40), 120},
+  const Case cases[] = {{bench::BadMeshCell(1e-5, false, tol, 20), 120},
                         {bench::BaseCell(1e6, 1e-8, 0.05, 5e-3, tol), 30},
                         {bench::SweepCell(1e5, 2.0, 1e-3, 60 * 1e-3, tol), 60}};
   EnergyGuardStats total;

@@ -121,9 +121,10 @@ TEST(EnergyGuard, ItsEnergiesAreThoseOfComputeEnergies) {
 }
 
 TEST(EnergyGuard, RescuesASliverMeshAtThePcgCap) {
-  // cell (a): slivers 1e-5 m wide (the thinnest ValidateMesh accepts) at a 40-iteration cap:
+  // cell (a): slivers 1e-5 m wide (the thinnest ValidateMesh accepts) at a 20-iteration cap (at
+  // 40 the PCG's start in the plane of the last two steps keeps it stable, at 30 it grows by 0.7 %):
   // the residual of each capped solve works on the cloth and the energy runs away
-  const SceneSpec spec = bench::BadMeshCell(1e-5, false, kTolerance, 40);
+  const SceneSpec spec = bench::BadMeshCell(1e-5, false, kTolerance, 20);
   const CellRun unguarded = RunSpec(spec, 150, false);
   EXPECT_GT(unguarded.max_growth, 1.0) << "the reproduction no longer blows up";
   State s;

@@ -1,0 +1,96 @@
+// The SSOR PCG starts from the point of the plane span{S dv_last, S dv_warm - S dv_last} that is
+// closest to the solution in the energy norm (pcg_ssor.cc, BestInPlane): never further than the
+// warm start itself, which lies in that plane, and closer where the fingertip's contacts change
+// the motion. Each step's own system is replayed on copies of the state after it (as
+// fabric-bench's split does), with the start alone (no iteration) and the exact solution (a
+// tolerance of 1e-12).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "fabric/sim/contact.h"
+#include "system.h"
+#include "test_scenes.h"
+
+namespace fabric::sim {
+namespace {
+
+SceneSpec StrokeWithTolerance(double tolerance) {
+  auto spec = testing::PinnedDampedCloth(0.1, 12);
+  spec.solver.tolerance = tolerance;
+  spec.solver.velocity_tolerance = 0.0;
+  spec.solver.max_iterations = 5000;
+  FingerSpec f;
+  f.name = "index";
+  f.radius = 0.008;
+  f.friction_static = 0.4;
+  f.friction_kinetic = 0.3;
+  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.16, {0.064, 0.06, -0.02}}};
+  spec.fingers = {f};
+  return spec;
+}
+
+// (x - x*)' A (x - x*): both have the constraints' prescribed part, so the error is in range(S)
+double EnergyError(const Model& m, const State& s, const Eigen::VectorXd& x, const Eigen::VectorXd& exact) {
+  const Eigen::VectorXd e = x - exact;
+  Eigen::VectorXd ae(e.size());
+  internal::MultiplySystem(m, s, e, ae);
+  return e.dot(ae);
+}
+
+TEST(PcgStart, IsNeverFurtherFromTheSolutionThanTheWarmStart) {
+  const Model m = testing::CompileOrDie(StrokeWithTolerance(1e-3));
+  const Model exact_model = testing::CompileOrDie(StrokeWithTolerance(1e-12));
+  State s = MakeState(m);
+  Eigen::VectorXd warm, v0;
+  int compared = 0, closer = 0, contact_steps = 0;
+  for (int k = 0; k < 160; ++k) {
+    SetFingersFromPaths(m, s);
+    PredictVelocityChange(m, s, warm);
+    v0 = s.v;
+    ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
+    if (!s.contact_vertices.empty()) ++contact_steps;
+    if (k < 2) continue;  // the warm start needs two steps behind it
+    State start = s, exact = s;
+    start.dv = warm;
+    start.v = v0;
+    internal::SolvePcg(m, start, 0);  // the start alone
+    exact.dv = warm;
+    exact.v = v0;
+    ASSERT_TRUE(internal::SolvePcg(exact_model, exact).converged) << "step " << k;
+    // the warm start as the PCG would have taken it: S dv_warm + q
+    Eigen::VectorXd w = warm, q(warm.size());
+    internal::ApplyFilter(m, s, w);
+    internal::PrescribedChange(m, s, q);
+    w += q;
+    const double e_start = EnergyError(m, s, start.dv, exact.dv), e_warm = EnergyError(m, s, w, exact.dv);
+    EXPECT_LE(e_start, e_warm * (1.0 + 1e-9) + 1e-30) << "step " << k;
+    ++compared;
+    if (e_start < 0.5 * e_warm) ++closer;
+  }
+  std::printf("%d steps compared (%d in contact), the start at least twice closer in energy in %d\n", compared,
+              contact_steps, closer);
+  ASSERT_GT(contact_steps, 80) << "the fingertip must be in contact for most steps";
+  EXPECT_GT(closer, 0);
+}
+
+TEST(PcgStart, WithoutTheWarmStartTheSolveStartsFromZero) {
+  auto spec = StrokeWithTolerance(1e-3);
+  spec.solver.warm_start = false;
+  const Model m = testing::CompileOrDie(spec);
+  State s = MakeState(m);
+  for (int k = 0; k < 60; ++k) {
+    SetFingersFromPaths(m, s);
+    ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
+  }
+  // the last step's change and a guess of zero: the start is the prescribed part alone
+  State start = s;
+  start.dv.setZero();
+  internal::SolvePcg(m, start, 0);
+  Eigen::VectorXd q(s.dv.size());
+  internal::PrescribedChange(m, s, q);
+  EXPECT_EQ((start.dv - q).norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace fabric::sim
