@@ -16,7 +16,8 @@ StepStatus Step(const Model& model, State& state) noexcept;
 // The PCG's initial guess for the next step (the warm start): with solver.warm_start, the last
 // two velocity changes extrapolated linearly, 2 dv - dv_before (at 1 kHz the motion is smooth,
 // and this cut the figure-8 scene's iterations from 18 to 11 a step); else zero. `guess` may be
-// state.dv_before.
+// state.dv_before. The SSOR PCG then starts from the best point, in the energy norm, of the
+// plane of the guess and the last change (pcg_ssor.cc, BestInPlane).
 void PredictVelocityChange(const Model& model, const State& state, Eigen::VectorXd& guess) noexcept;
 
 // Resets the constraint filter to the model's pins (the start of every step).
