@@ -74,7 +74,9 @@ TEST(PcgStart, IsNeverFurtherFromTheSolutionThanTheWarmStart) {
   EXPECT_GT(closer, 0);
 }
 
-TEST(PcgStart, WithoutTheWarmStartTheSolveStartsFromZero) {
+TEST(PcgStart, WithoutTheWarmStartTheGuessIsTakenAsItIs) {
+  // solver.warm_start off: no projection either, the PCG starts from S dv + q for whatever dv
+  // the caller left (here half the last change, which the plane would move)
   auto spec = StrokeWithTolerance(1e-3);
   spec.solver.warm_start = false;
   const Model m = testing::CompileOrDie(spec);
@@ -83,13 +85,15 @@ TEST(PcgStart, WithoutTheWarmStartTheSolveStartsFromZero) {
     SetFingersFromPaths(m, s);
     ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
   }
-  // the last step's change and a guess of zero: the start is the prescribed part alone
+  ASSERT_GT(s.dv_before.norm(), 0.0);
   State start = s;
-  start.dv.setZero();
+  start.dv = 0.5 * s.dv;
   internal::SolvePcg(m, start, 0);
-  Eigen::VectorXd q(s.dv.size());
+  Eigen::VectorXd expected = 0.5 * s.dv, q(s.dv.size());
+  internal::ApplyFilter(m, s, expected);
   internal::PrescribedChange(m, s, q);
-  EXPECT_EQ((start.dv - q).norm(), 0.0);
+  expected += q;
+  EXPECT_EQ((start.dv - expected).norm(), 0.0);
 }
 
 }  // namespace
