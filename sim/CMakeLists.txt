@@ -15,6 +15,7 @@ add_library(fabric_sim
   src/step.cc
   src/system.cc
   src/pcg_ssor.cc
+  src/pcg_start.cc
   src/version.cc
   src/worker_pair.cc)
 add_library(fabric::sim ALIAS fabric_sim)

@@ -29,6 +29,7 @@
 
 #include "packed.h"
 #include "parallel.h"
+#include "pcg_start.h"
 #include "system.h"
 
 namespace fabric::sim::internal {
@@ -37,10 +38,6 @@ namespace {
 // The sweeps work on the packed vectors and blocks of State (packed.h): a block times a vector
 // is three multiply-adds of whole registers, and a bending entry one.
 using Packed = std::vector<Packed3>;
-
-// BestInPlane: a Gram determinant below this fraction of its diagonal's product means the two
-// directions are (nearly) parallel, and the plane is no plane
-constexpr double kPlaneConditioning = 1e-10;
 
 // What a sweep row reads, as raw pointers and values: the compiler keeps them in registers or
 // one load away. (Reached through Model and State, they were reloaded for every row, and with
@@ -299,10 +296,12 @@ void RhsAndResidual(const Model& model, State& state, const Eigen::VectorXd& x, 
       // the flag row by row cost this pass 2 % more instructions, 7.03 M against 6.89 M in
       // callgrind's 20 steps of `fabric-bench work --size 32`)
       const double kb_ii = bending ? state.bending_coeff * model.bending.diag[i] : 0.0;
-      const V4 kv = kb_ii * vi + cm * Times(kii, vi) + (lower[1] + upper[1]);  // (A - M) v0
+      // (c_m K_ii + c_b K_b,ii I) y, the diagonal block's part of A - M
+      auto diagonal = [&](V4 y) FABRIC_INLINE_LAMBDA { return kb_ii * y + cm * Times(kii, y); };
+      const V4 kv = diagonal(vi) + (lower[1] + upper[1]);  // (A - M) v0
       const V4 bi = Load3(state.impulse.data() + 3 * i) - kv;
       Store3(state.rhs.data() + 3 * i, bi);
-      const V4 ax = model.mass[i] * xi + (kb_ii * xi + cm * Times(kii, xi)) + (lower[0] + upper[0]);
+      const V4 ax = model.mass[i] * xi + diagonal(xi) + (lower[0] + upper[0]);
       const V4 ri = bi - ax;
       const bool free = state.filter[i] == FilterKind::kFree;
       if (free) {
@@ -312,69 +311,13 @@ void RhsAndResidual(const Model& model, State& state, const Eigen::VectorXd& x, 
       }
       if constexpr (kDirection) {
         const V4 di = Load((*scratch_d)[i]);
-        const V4 a_d = model.mass[i] * di + (kb_ii * di + cm * Times(kii, di)) + (lower[2] + upper[2]);
+        const V4 a_d = model.mass[i] * di + diagonal(di) + (lower[2] + upper[2]);
         if (free) {
           Store3(ad->data() + 3 * i, a_d);
         } else {
           ad->segment<3>(3 * i) = Filtered(state, i, Unpack(a_d));
         }
       }
-    }
-  });
-}
-
-// The PCG's start in span{y1, d} (y1 = S dv_last, the last step's change, and d = S dv_warm - y1,
-// the warm start's extrapolation), with the coefficients c that minimise the energy norm of
-// the error, ½ y'Ây - y'b', over that plane (a Galerkin projection, the warm start itself being
-// c = (1, 1)): the predictor's direction scaled where the motion turned or stopped (after a
-// contact changed, its extrapolation can be worse than none). Needs Â y1 and Â d: with
-// Â (y1 + d) = b' - r (r the warm start's residual), only Â d is a product of its own.
-// Returns false (keep the warm start) where the plane's 2 x 2 Gram matrix is singular or
-// not finite (d = 0, y1 = 0 after a rejected step, or d parallel to y1).
-struct StartPlane {
-  double c1 = 1.0, c2 = 1.0;
-};
-bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& dv, const Eigen::VectorXd& q,
-                 const Eigen::VectorXd& d, const Eigen::VectorXd& ad, const Eigen::VectorXd& b0, const Packed& r,
-                 StartPlane& plane) noexcept {
-  struct Dots {
-    double a11 = 0, a12 = 0, a22 = 0, f1 = 0, f2 = 0;
-  };
-  Dots part[2];
-  ParallelFor(state, model.num_vertices, [&](int begin, int end, int k) {
-    V4 a11 = {}, a12 = {}, a22 = {}, f1 = {}, f2 = {};
-    for (int i = begin; i < end; ++i) {
-      const V4 di = Load3(d.data() + 3 * i), adi = Load3(ad.data() + 3 * i), bi = Load3(b0.data() + 3 * i);
-      const V4 y1 = (Load3(dv.data() + 3 * i) - Load3(q.data() + 3 * i)) - di;
-      const V4 ay1 = (bi - Load(r[i])) - adi;
-      a11 = MultiplyAdd(y1, ay1, a11);
-      a12 = MultiplyAdd(y1, adi, a12);
-      a22 = MultiplyAdd(di, adi, a22);
-      f1 = MultiplyAdd(y1, bi, f1);
-      f2 = MultiplyAdd(di, bi, f2);
-    }
-    part[k] = {Sum(a11), Sum(a12), Sum(a22), Sum(f1), Sum(f2)};
-  });
-  const Dots g{part[0].a11 + part[1].a11, part[0].a12 + part[1].a12, part[0].a22 + part[1].a22,
-               part[0].f1 + part[1].f1, part[0].f2 + part[1].f2};
-  const double det = g.a11 * g.a22 - g.a12 * g.a12;
-  if (!(g.a11 > 0.0) || !(g.a22 > 0.0) || !(det > kPlaneConditioning * g.a11 * g.a22)) return false;
-  plane.c1 = (g.f1 * g.a22 - g.f2 * g.a12) / det;
-  plane.c2 = (g.a11 * g.f2 - g.a12 * g.f1) / det;
-  return std::isfinite(plane.c1) && std::isfinite(plane.c2);
-}
-
-// dv = q + c1 y1 + c2 d and its residual r = b' - c1 Â y1 - c2 Â d = (1 - c1) b' + c1 r + (c1 - c2) Â d
-void MoveToPlane(const Model& model, const State& state, const StartPlane& c, Eigen::VectorXd& dv,
-                 const Eigen::VectorXd& q, const Eigen::VectorXd& d, const Eigen::VectorXd& ad,
-                 const Eigen::VectorXd& b0, Packed& r) noexcept {
-  ParallelFor(state, model.num_vertices, [&](int begin, int end, int) {
-    for (int i = begin; i < end; ++i) {
-      const V4 di = Load3(d.data() + 3 * i), qi = Load3(q.data() + 3 * i);
-      const V4 y1 = (Load3(dv.data() + 3 * i) - qi) - di;
-      Store3(dv.data() + 3 * i, qi + (c.c1 * y1 + c.c2 * di));
-      Store(r[i], (1.0 - c.c1) * Load3(b0.data() + 3 * i) + c.c1 * Load(r[i]) +
-                      (c.c1 - c.c2) * Load3(ad.data() + 3 * i));
     }
   });
 }

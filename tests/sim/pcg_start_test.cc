@@ -20,13 +20,7 @@ SceneSpec StrokeWithTolerance(double tolerance) {
   spec.solver.tolerance = tolerance;
   spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 5000;
-  FingerSpec f;
-  f.name = "index";
-  f.radius = 0.008;
-  f.friction_static = 0.4;
-  f.friction_kinetic = 0.3;
-  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.16, {0.064, 0.06, -0.02}}};
-  spec.fingers = {f};
+  spec.fingers = {testing::SlowStrokingFinger()};
   return spec;
 }
 

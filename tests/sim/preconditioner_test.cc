@@ -13,10 +13,7 @@
 namespace fabric::sim {
 namespace {
 
-// a pinned cloth with a fingertip pressing into it while it strokes: pins (S = 0), sliding
-// contacts (S = I - n n') and stuck ones (S = 0 with a prescribed z). The finger is slow (0.18
-// m/s): a fast one is caught ahead of the cloth (contact.cc), a yes/no decision on a threshold
-// that round-off can flip, after which two solvers follow different, equally valid paths.
+// a pinned cloth with a fingertip pressing into it while it strokes (SlowStrokingFinger)
 SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double omega) {
   auto spec = testing::PinnedDampedCloth(0.1, 12);
   spec.solver.linear_solver = solver;
@@ -25,13 +22,7 @@ SceneSpec PressAndStroke(LinearSolverType solver, PreconditionerType pc, double 
   spec.solver.tolerance = 1e-12;
   spec.solver.velocity_tolerance = 0.0;
   spec.solver.max_iterations = 5000;
-  FingerSpec f;
-  f.name = "index";
-  f.radius = 0.008;
-  f.friction_static = 0.4;
-  f.friction_kinetic = 0.3;
-  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.16, {0.064, 0.06, -0.02}}};
-  spec.fingers = {f};
+  spec.fingers = {testing::SlowStrokingFinger()};
   return spec;
 }
 

@@ -36,6 +36,21 @@ inline SceneSpec PinnedDampedCloth(double size, int n) {
   return spec;
 }
 
+// The index fingertip (8 mm, friction 0.4 / 0.3) pressing into the middle of a 10 cm
+// PinnedDampedCloth and stroking along x over 0.16 s: pins (S = 0), sliding contacts (S = I - n n')
+// and stuck ones (S = 0 with a prescribed z). It is slow (0.18 m/s): a fast one is caught ahead of
+// the cloth (contact.cc), a yes/no decision on a threshold that round-off can flip, after which two
+// solvers follow different, equally valid paths.
+inline FingerSpec SlowStrokingFinger() {
+  FingerSpec f;
+  f.name = "index";
+  f.radius = 0.008;
+  f.friction_static = 0.4;
+  f.friction_kinetic = 0.3;
+  f.path = {{0.0, {0.06, 0.06, 0.0085}}, {0.16, {0.064, 0.06, -0.02}}};
+  return f;
+}
+
 inline Model CompileOrDie(const SceneSpec& spec) {
   auto model = Compile(spec);
   EXPECT_TRUE(model.ok()) << model.error();
