@@ -26,12 +26,12 @@ Usage:
 Commands:
   run     Compiles the scene (schemas/scene.schema.json), steps it with backward Euler and
           writes the result: final positions (scene vertex order), simulated time and steps,
-          the model's components, PCG iteration statistics, step time statistics (median,
-          p99, max in microseconds), energies (kinetic, elastic, bending, gravitational, in J)
-          and the pin reactions (the force each pin exerts on the cloth, total and per pinned
-          vertex, in N), each finger's force (the force the cloth exerts on the fingertip, the
-          one a user feels: final, over time, and the contacting vertices) and the balance
-          pins + weight - fingers.
+          the model's components, PCG iteration statistics (mean, median, p99, p99.9, max),
+          step time statistics (median, p99, max in microseconds), energies (kinetic,
+          elastic, bending, gravitational, in J) and the pin reactions (the force each pin
+          exerts on the cloth, total and per pinned vertex, in N), each finger's force (the
+          force the cloth exerts on the fingertip, the one a user feels: final, over time, and
+          the contacting vertices) and the balance pins + weight - fingers.
   check   Validates and compiles the scene, then prints its size and components.
 
 Options:
@@ -166,10 +166,12 @@ int main(int argc, char** argv) {
 
   std::printf("ran %ld steps (%.4f s simulated)%s\n", summary.steps, state.time,
               options.until_rest ? (summary.reached_rest ? ", reached rest" : ", did NOT reach rest") : "");
-  std::printf("step time: median %.1f us, p99 %.1f us, max %.1f us; PCG iterations: mean %.1f, max %.0f\n",
-              report["step_time_us"]["median"].get<double>(), report["step_time_us"]["p99"].get<double>(),
-              report["step_time_us"]["max"].get<double>(), report["pcg"]["iterations_mean"].get<double>(),
-              report["pcg"]["iterations_max"].get<double>());
+  const nlohmann::json& pcg = report["pcg"];
+  std::printf(
+      "step time: median %.1f us, p99 %.1f us, max %.1f us; PCG iterations: mean %.2f, p99 %.0f, p99.9 %.0f, max %.0f\n",
+      report["step_time_us"]["median"].get<double>(), report["step_time_us"]["p99"].get<double>(),
+      report["step_time_us"]["max"].get<double>(), pcg["iterations_mean"].get<double>(),
+      pcg["iterations_p99"].get<double>(), pcg["iterations_p999"].get<double>(), pcg["iterations_max"].get<double>());
   const auto& en = report["energies"];
   std::printf("energies (J): kinetic %.3e, elastic %.3e, bending %.3e, gravitational %.3e\n",
               en["kinetic"].get<double>(), en["elastic"].get<double>(), en["bending"].get<double>(),

@@ -38,6 +38,8 @@ nlohmann::json BuildReport(const std::string& scene_path, const sim::Model& mode
   const double total = std::accumulate(iters.begin(), iters.end(), 0.0);
   r["pcg"] = {{"iterations_mean", iters.empty() ? 0.0 : total / static_cast<double>(iters.size())},
               {"iterations_median", Percentile(iters, 50)},
+              {"iterations_p99", Percentile(iters, 99)},
+              {"iterations_p999", Percentile(iters, 99.9)},
               {"iterations_max", iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end())},
               {"not_converged_steps", summary.not_converged},
               {"tolerance", model.solver.tolerance},
