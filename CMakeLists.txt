@@ -41,8 +41,16 @@ if(FABRIC_ARCH)
     message(FATAL_ERROR "the compiler does not accept -march=${FABRIC_ARCH} (FABRIC_ARCH)")
   endif()
   # without AVX-512: the kernels use 256-bit registers, and Eigen's 512-bit paths make GCC 12
-  # report false -Wmaybe-uninitialized warnings inside its own intrinsics header
+  # report false -Wmaybe-uninitialized warnings inside its own intrinsics header (the one file
+  # built for AVX-512 all the same, the membrane's eight-lane kernels, uses no Eigen)
   add_compile_options(-march=${FABRIC_ARCH} -mno-avx512f)
+  # whether that target has AVX-512 all the same: the membrane's eight-lane kernels use it
+  # (sim/CMakeLists.txt)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-march=${FABRIC_ARCH}")
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }"
+                            FABRIC_TARGET_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

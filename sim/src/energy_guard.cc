@@ -4,6 +4,7 @@
 
 #include "fabric/sim/membrane.h"
 #include "membrane_lanes.h"
+#include "membrane_lanes8.h"
 #include "system.h"
 
 namespace fabric::sim::internal {
@@ -107,7 +108,29 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept {
   double e = 0.0;
-  for (int k = begin; k < end; ++k) {
+  int k = begin;
+#if FABRIC_LANES8
+  // two batches at a time (membrane_lanes8.h), the same to the bit; the energies added batch by
+  // batch in the same order
+  const Elasticity elasticity = ElasticityOf(model.elasticity);
+  for (const int pairs_end = Lanes8Available() ? end : begin; k + 1 < pairs_end; k += 2) {
+    const TriangleLanes* b[2] = {&model.split.lanes[k], &model.split.lanes[k + 1]};
+    const ElementLanes el[2] = {LoadElements(*b[0]), LoadElements(*b[1])};
+    const CornerLanes c[2] = {GatherCorners(*b[0], x.data()), GatherCorners(*b[1], x.data())};
+    PolarLanes p[2];
+    PolarPair(el, c, p);
+    RotationLanes r[2];
+    for (int m = 0; m < 2; ++m) {
+      StoreRotations(*b[m], p[m], fallback, rotation);
+      r[m] = AllHaveRotation(p[m], b[m]->count) ? p[m].r : GatherRotations(*b[m], rotation);
+    }
+    V4 energy[2];
+    EnergiesPair(el, r, c, elasticity, energy);
+    e += SumOfLanes(energy[0], b[0]->count);
+    e += SumOfLanes(energy[1], b[1]->count);
+  }
+#endif
+  for (; k < end; ++k) {
     const TriangleLanes& b = model.split.lanes[k];
     const ElementLanes el = LoadElements(b);
     const CornerLanes c = GatherCorners(b, x.data());

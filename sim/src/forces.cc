@@ -2,6 +2,7 @@
 
 #include "fabric/sim/membrane.h"
 #include "membrane_lanes.h"
+#include "membrane_lanes8.h"
 #include "packed.h"
 #include "parallel.h"
 #include "system.h"
@@ -16,7 +17,7 @@ using internal::V4;
 // upper triangle only: the block of vertices (v_a, v_b) with v_a > v_b is stored as its
 // transpose, R K_ba R' (K is symmetric). Packed column by column: column c of R K R' is
 // (R K) (row c of R)' = (R K)_0 R(c, 0) + (R K)_1 R(c, 1).
-void ScatterTriangle(State& state, const TriangleLanes& b, const internal::ForceLanes& lanes, int lane) noexcept {
+FABRIC_INLINE void ScatterTriangle(State& state, const TriangleLanes& b, const internal::ForceLanes& lanes, int lane) noexcept {
   for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * b.v[k][lane]) += internal::Lane(lanes.f[k], lane);
   const Matrix32d& R = state.rotation[b.t[lane]];
   const double geometric[6] = {lanes.g00[lane], lanes.g01[lane], lanes.g02[lane],
@@ -55,6 +56,36 @@ void AddBatch(const Model& model, State& state, const TriangleLanes& b, Rotation
   for (int lane = 0; lane < b.count; ++lane) ScatterTriangle(state, b, out, lane);
 }
 
+// Batches [begin, end) in turn: two at a time where the target and the processor have the
+// eight-lane kernels (membrane_lanes8.h), which give the same results bit for bit
+void AddBatches(const Model& model, State& state, int begin, int end, RotationUpdate rotations,
+                Tangent tangent) noexcept {
+  const std::vector<TriangleLanes>& lanes = model.split.lanes;
+  int k = begin;
+#if FABRIC_LANES8
+  const internal::Elasticity elasticity = internal::ElasticityOf(model.elasticity);
+  for (const int pairs_end = internal::Lanes8Available() ? end : begin; k + 1 < pairs_end; k += 2) {
+    const TriangleLanes* b[2] = {&lanes[k], &lanes[k + 1]};
+    const internal::ElementLanes e[2] = {internal::LoadElements(*b[0]), internal::LoadElements(*b[1])};
+    const internal::CornerLanes c[2] = {internal::GatherCorners(*b[0], state.x.data()),
+                                        internal::GatherCorners(*b[1], state.x.data())};
+    if (rotations == RotationUpdate::kRecompute) {
+      internal::PolarLanes p[2];
+      internal::PolarPair(e, c, p);
+      for (int m = 0; m < 2; ++m) internal::StoreRotations(*b[m], p[m], state.rotation, state.rotation);
+    }
+    const internal::RotationLanes r[2] = {internal::GatherRotations(*b[0], state.rotation),
+                                          internal::GatherRotations(*b[1], state.rotation)};
+    internal::ForceLanes out[2];
+    internal::ForcesPair(e, r, c, elasticity, tangent == Tangent::kWithGeometric, out);
+    for (int m = 0; m < 2; ++m) {
+      for (int lane = 0; lane < b[m]->count; ++lane) ScatterTriangle(state, *b[m], out[m], lane);
+    }
+  }
+#endif
+  for (; k < end; ++k) AddBatch(model, state, lanes[k], rotations, tangent);
+}
+
 }  // namespace
 
 void ComputeForces(const Model& model, State& state, RotationUpdate rotations, Tangent tangent,
@@ -69,10 +100,9 @@ void ComputeForces(const Model& model, State& state, RotationUpdate rotations, T
     state.force.segment(3 * v_begin, 3 * (v_end - v_begin)).setZero();
     const int l_begin = part == 0 ? 0 : split.lanes_part0_end;
     const int l_end = part == 0 ? split.lanes_part0_end : split.lanes_part1_end;
-    for (int k = l_begin; k < l_end; ++k) AddBatch(model, state, split.lanes[k], rotations, tangent);
+    AddBatches(model, state, l_begin, l_end, rotations, tangent);
   });
-  const int batches = static_cast<int>(split.lanes.size());
-  for (int k = split.lanes_part1_end; k < batches; ++k) AddBatch(model, state, split.lanes[k], rotations, tangent);
+  AddBatches(model, state, split.lanes_part1_end, static_cast<int>(split.lanes.size()), rotations, tangent);
   if (!model.components.bending && !model.components.gravity) return;
   internal::ParallelFor(state, nv, [&](int begin, int end, int) {
     if (model.components.bending && bending_product) {

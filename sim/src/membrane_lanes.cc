@@ -1,7 +1,18 @@
 #include "membrane_lanes.h"
 
+#include "membrane_lanes8.h"
+
 namespace fabric::sim::internal {
 namespace {
+
+#if FABRIC_LANES8
+// asked before main (the step's loops then read a constant); __builtin_cpu_init first, as
+// GCC asks of a check that may run before its own initialisation
+const bool kLanes8 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") != 0;
+}();
+#endif
 
 // the 3-vectors x[3 v[k]..] of the four lanes, coordinate by coordinate: four loads and a
 // transpose, not twelve scalar loads put together lane by lane
@@ -12,28 +23,6 @@ Lanes3 Gather(const std::array<int, 4>& v, const double* x) noexcept {
 }
 
 Lanes3 Splat3(const Eigen::Vector3d& v) noexcept { return {Splat(v.x()), Splat(v.y()), Splat(v.z())}; }
-
-// the local displacements u_k = R'(x_k - x_0) - p_k of corners 1 and 2 (u_0 = 0), and the strain
-// ε = B u in Voigt form (ε11, ε22, 2 ε12)
-struct StrainLanes {
-  V4 e11, e22, e12;
-};
-FABRIC_INLINE StrainLanes Strain(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c) noexcept {
-  const Lanes3 d1 = c.x1 - c.x0, d2 = c.x2 - c.x0;
-  const V4 u1x = Dot(r.a, d1) - e.p1x, u1y = Dot(r.b, d1) - e.p1y;
-  const V4 u2x = Dot(r.a, d2) - e.p2x, u2y = Dot(r.b, d2) - e.p2y;
-  return {e.g1x * u1x + e.g2x * u2x, e.g1y * u1y + e.g2y * u2y,
-          (e.g1y * u1x + e.g1x * u1y) + (e.g2y * u2x + e.g2x * u2y)};
-}
-
-// σ = C ε
-struct StressLanes {
-  V4 s11, s22, s12;
-};
-FABRIC_INLINE StressLanes Stress(const StrainLanes& e, const Eigen::Matrix3d& c) noexcept {
-  return {c(0, 0) * e.e11 + c(0, 1) * e.e22 + c(0, 2) * e.e12, c(1, 0) * e.e11 + c(1, 1) * e.e22 + c(1, 2) * e.e12,
-          c(2, 0) * e.e11 + c(2, 1) * e.e22 + c(2, 2) * e.e12};
-}
 
 }  // namespace
 
@@ -82,26 +71,11 @@ Eigen::Matrix<double, 3, 2> Lane(const RotationLanes& r, int lane) noexcept {
   return m;
 }
 
-PolarLanes Polar(const ElementLanes& e, const CornerLanes& c) noexcept {
-  // In the orthonormal basis a = d1 / l1, b = (n x d1) / (|n| l1) of the deformed triangle's
-  // plane, [d1 d2] = [a b] D with D = [[l1, d1.d2 / l1], [0, |n| / l1]], so F = [a b] D Dm^-1.
-  // The polar rotation of the 2x2 matrix D Dm^-1 is closed form and does not change when the
-  // matrix is scaled: it is taken from l1 D Dm^-1, which needs no division, and every length
-  // is divided out at the end by one reciprocal.
-  const Lanes3 d1 = c.x1 - c.x0, d2 = c.x2 - c.x0;
-  const Lanes3 normal = Cross(d1, d2);
-  const V4 l1_squared = Dot(d1, d1), nn = Sqrt(Dot(normal, normal)), d12 = Dot(d1, d2);
-  // f = [[l1², d1.d2], [0, |n|]] Dm⁻¹, whose rows of Dm⁻¹ are g1 and g2
-  const V4 f00 = l1_squared * e.g1x + d12 * e.g2x, f01 = l1_squared * e.g1y + d12 * e.g2y;
-  const V4 f10 = nn * e.g2x, f11 = nn * e.g2y;
-  const V4 cosine = f00 + f11, sine = f10 - f01;
-  const V4 r_squared = cosine * cosine + sine * sine;
-  // R = [a b] [[c, -s], [s, c]] / r = [|n| d1, n x d1] [[c, -s], [s, c]] / (l1 |n| r)
-  const V4 scale = Splat(1.0) / Sqrt(l1_squared * (nn * nn) * r_squared);
-  const Lanes3 w0 = nn * d1, w1 = Cross(normal, d1);
-  const V4 cs = cosine * scale, sn = sine * scale;
-  return {{cs * w0 + sn * w1, cs * w1 - sn * w0}, nn, l1_squared, r_squared, scale};
-}
+#if FABRIC_LANES8
+bool Lanes8Available() noexcept { return kLanes8; }
+#endif
+
+PolarLanes Polar(const ElementLanes& e, const CornerLanes& c) noexcept { return PolarOf(e, c); }
 
 // GatherRotations backwards: each lane's (ax ay az bx) from a transpose, (by bz) from a pair
 void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
@@ -124,49 +98,16 @@ void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
 }
 
 V4 Energies(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c, const Eigen::Matrix3d& elasticity) noexcept {
-  // ½ u' K u with K = A B' C B is ½ A ε' C ε
-  const StrainLanes strain = Strain(e, r, c);
-  const StressLanes s = Stress(strain, elasticity);
-  return Splat(0.5) * e.area * (strain.e11 * s.s11 + strain.e22 * s.s22 + strain.e12 * s.s12);
+  return EnergiesOf(e, r, c, elasticity);
 }
 
 void GeometricFromStress(const ElementLanes& e, V4 s11, V4 s22, V4 s12, ForceLanes& out) noexcept {
-  // tensile part of the 2x2 stress, its eigenvalues λ1 >= λ2 clamped at zero: σ⁺ = σ when
-  // λ2 >= 0, 0 when λ1 <= 0, and λ1 times the projector onto λ1's eigenvector, λ1 (σ - λ2 I) /
-  // (λ1 - λ2), when they differ in sign. All three are s (σ - q I) with p = max(λ1, 0),
-  // q = min(λ2, 0) and s = p / (p - q) (0 for a zero stress): one formula of min, max and a
-  // division, the same in every lane, where the sign pattern changes from triangle to triangle.
-  const V4 mean = Splat(0.5) * (s11 + s22), half_gap = Splat(0.5) * (s11 - s22);
-  const V4 d = Sqrt(half_gap * half_gap + s12 * s12);
-  const V4 p = Max(mean + d, Splat(0.0)), q = Min(mean - d, Splat(0.0));
-  const V4 s = p / Max(p - q, Splat(1e-300));
-  const V4 t11 = s * (s11 - q), t22 = s * (s22 - q), t12 = s * s12;
-  // A g_a' σ⁺ g_b for the shape gradients g_1, g_2 and g_0 = -(g_1 + g_2): three products give
-  // the other three entries
-  const V4 sg1x = t11 * e.g1x + t12 * e.g1y, sg1y = t12 * e.g1x + t22 * e.g1y;
-  const V4 sg2x = t11 * e.g2x + t12 * e.g2y, sg2y = t12 * e.g2x + t22 * e.g2y;
-  const V4 m11 = e.g1x * sg1x + e.g1y * sg1y, m12 = e.g1x * sg2x + e.g1y * sg2y, m22 = e.g2x * sg2x + e.g2y * sg2y;
-  out.g11 = e.area * m11, out.g12 = e.area * m12, out.g22 = e.area * m22;
-  out.g01 = e.area * (Splat(0.0) - (m11 + m12)), out.g02 = e.area * (Splat(0.0) - (m12 + m22));
-  out.g00 = e.area * (m11 + Splat(2.0) * m12 + m22);
+  GeometricFromStressOf(e, s11, s22, s12, out);
 }
 
 void Forces(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c, const Eigen::Matrix3d& elasticity,
             bool geometric, ForceLanes& out) noexcept {
-  const StressLanes s = Stress(Strain(e, r, c), elasticity);
-  // f_k = -A R B_k' σ with B_k' σ = (g_k,x σ11 + g_k,y σ12, g_k,y σ22 + g_k,x σ12)
-  const V4 gx[3] = {Splat(0.0) - (e.g1x + e.g2x), e.g1x, e.g2x};
-  const V4 gy[3] = {Splat(0.0) - (e.g1y + e.g2y), e.g1y, e.g2y};
-  const V4 minus_area = Splat(0.0) - e.area;
-  for (int k = 0; k < 3; ++k) {
-    const V4 lx = minus_area * (gx[k] * s.s11 + gy[k] * s.s12), ly = minus_area * (gy[k] * s.s22 + gx[k] * s.s12);
-    out.f[k] = lx * r.a + ly * r.b;
-  }
-  if (geometric) {
-    GeometricFromStress(e, s.s11, s.s22, s.s12, out);
-  } else {
-    out.g00 = out.g01 = out.g02 = out.g11 = out.g12 = out.g22 = Splat(0.0);
-  }
+  ForcesOf(e, r, c, elasticity, geometric, out);
 }
 
 Eigen::Matrix3d GeometricOfLane(const ForceLanes& f, int lane) noexcept {

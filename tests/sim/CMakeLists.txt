@@ -1,9 +1,13 @@
 # White-box tests may include sim's private headers (sim/src).
 set(sim_test_libs fabric::sim)
-foreach(name mesh membrane bending forces step energy energy_guard statics allocation cholmod contact threads preconditioner pcg_start)
+foreach(name mesh membrane bending forces step energy energy_guard statics allocation cholmod contact threads preconditioner pcg_start membrane_lanes)
   fabric_add_test(sim_${name}_test SOURCES ${name}_test.cc LIBS ${sim_test_libs})
   target_include_directories(sim_${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+# the eight-lane kernels' test sees what sim was built with
+if(FABRIC_TARGET_AVX512)
+  target_compile_definitions(sim_membrane_lanes_test PRIVATE FABRIC_LANES8=1)
+endif()
 # the energy guard and allocation tests run fabric-bench's stability cells (bench/cells)
 foreach(name energy_guard allocation)
   target_link_libraries(sim_${name}_test PRIVATE fabric_stability_cells)

@@ -1,0 +1,33 @@
+// The membrane kernels of membrane_lanes.h on two batches of four triangles at once, in the
+// eight lanes of an AVX-512 register: the same operations as the four-lane kernels (lane by
+// lane, so the results are those bit for bit), at half the instructions. Built only where the
+// target has AVX-512 (FABRIC_LANES8, set by sim/CMakeLists.txt); only membrane_lanes8.cc is
+// compiled for it, and these functions take and return the four-lane structs, so no 512-bit
+// value crosses into code built without it. Called only where the processor running the
+// program has AVX-512 too (Lanes8Available): valgrind's, for one, has not. Private to sim.
+#pragma once
+
+#include "lane_kernels.h"
+#include "membrane_lanes.h"
+
+#if FABRIC_LANES8
+
+namespace fabric::sim::internal {
+
+// whether this processor runs AVX-512 (asked once, when the program starts)
+bool Lanes8Available() noexcept;
+
+// PolarOf of batches 0 and 1
+void PolarPair(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes (&out)[2]) noexcept;
+
+// ForcesOf of batches 0 and 1
+void ForcesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                const Elasticity& elasticity, bool geometric, ForceLanes (&out)[2]) noexcept;
+
+// EnergiesOf of batches 0 and 1
+void EnergiesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                  const Elasticity& elasticity, V4 (&out)[2]) noexcept;
+
+}  // namespace fabric::sim::internal
+
+#endif
