@@ -27,15 +27,16 @@ if(FABRIC_WITH_SUITESPARSE)
   target_include_directories(fabric_sim PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(fabric_sim PRIVATE ${CHOLMOD_LIBRARY})
 endif()
-# The membrane's kernels do each operation as written, with no multiply and add fused by the
-# compiler: it fuses differently in code of different widths, and the four- and eight-lane
-# kernels must agree to the bit (lane_kernels.h). The eight-lane ones (membrane_lanes8.h) are
-# built where the target has AVX-512: only their file is built for it (the rest keeps
-# -mno-avx512f, see the top CMakeLists.txt).
-set_source_files_properties(src/membrane_lanes.cc src/forces.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The membrane's eight-lane kernels (membrane_lanes8.h), where the target has AVX-512: only
+# their file is built for it (the rest keeps -mno-avx512f, see the top CMakeLists.txt). The
+# files of the membrane's loops then do each operation as written, with no multiply and add
+# fused by the compiler: it fuses differently in code of different widths, and the four- and
+# eight-lane kernels must agree to the bit (lane_kernels.h). (That costs the four-lane path,
+# which valgrind runs, about 2 % more instructions a step.)
 if(FABRIC_TARGET_AVX512)
   target_sources(fabric_sim PRIVATE src/membrane_lanes8.cc)
   set_source_files_properties(src/membrane_lanes8.cc PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off")
+  set_source_files_properties(src/membrane_lanes.cc src/forces.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   target_compile_definitions(fabric_sim PRIVATE FABRIC_LANES8=1)
 endif()
 # packed.h passes 32-byte vectors between inline functions; built without AVX (FABRIC_ARCH

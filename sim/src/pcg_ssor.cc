@@ -53,8 +53,8 @@ struct SweepView {
   StreamView forward, backward;
   const PackedBlock* blocks;   // State::sweep_blocks
   const PackedBlock* precond;  // P_i
-  const PackedBlock* g;        // G_i
   double bending_coeff;
+  double two_minus_omega;      // P_i G_i = (2 - ω) S_i (ForwardRow)
 };
 
 StreamView StreamOf(const SweepStream& stream) noexcept {
@@ -64,7 +64,7 @@ StreamView StreamOf(const SweepStream& stream) noexcept {
 
 SweepView ViewOf(const Model& model, const State& state) noexcept {
   return SweepView{StreamOf(model.split.forward), StreamOf(model.split.backward), state.sweep_blocks.data(),
-                   state.ssor_precond.data(), state.ssor_diag.data(), state.bending_coeff};
+                   state.ssor_precond.data(), state.bending_coeff, 2.0 - model.solver.ssor_omega};
 }
 
 // Σ A_ij x_j over row i of a stream, for kN vectors x at once (the blocks are loaded once for
@@ -128,7 +128,10 @@ struct SweepVectors {
 };
 
 // One row of the forward sweep, u_i = P_i (w_i - Σ_earlier A_ij u_j) with w = src - G t in an
-// iteration (w = src otherwise); in an iteration it adds y_i ∘ u_i to dot, lane by lane. kPair
+// iteration (w = src otherwise); in an iteration it adds y_i ∘ u_i to dot, lane by lane. There
+// P_i G_i t_i = (2 - ω) t_i: P_i G_i = (2 - ω) D̂_i⁻¹ S_i D̂_i = (2 - ω) S_i (S_i commutes with
+// D̂_i = S_i A_ii S_i + I - S_i), and t is in range(S), so the row takes one block product, not
+// two (fabric-bench solve at 32², three alternated pairs: an iteration 1-3 % shorter). kPair
 // (not in an iteration): the same row of u2 = E⁻¹ src2 too, with the blocks loaded once, and
 // its recurrence independent of u's, so the core overlaps the two.
 template <bool kBending, bool kIteration, bool kPair>
@@ -140,9 +143,8 @@ FABRIC_INLINE void ForwardRow(const SweepView& s, const SweepVectors& v, V4& dot
     Store(v.u2[i], Times(s.precond[i], Load(v.src2[i]) - sum[1]));
     return;
   }
-  V4 w = Load(v.src[i]);
-  if constexpr (kIteration) w -= Times(s.g[i], Load(v.t[i]));
-  const V4 ui = Times(s.precond[i], w - RowSum<kBending, false>(s, i, v.u->data()));
+  V4 ui = Times(s.precond[i], Load(v.src[i]) - RowSum<kBending, false>(s, i, v.u->data()));
+  if constexpr (kIteration) ui -= s.two_minus_omega * Load(v.t[i]);
   Store(v.u[i], ui);
   if constexpr (kIteration) dot += Load(v.y[i]) * ui;
 }
