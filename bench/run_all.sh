@@ -140,7 +140,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo "produced it; binaries from the \`release\` preset, \`build/bin/fabric-bench\`)."
   echo
   echo "- Machine: $cpu, $(nproc) online cores (\`nproc\`), $mem memory, cache $cache, SIMD: $simd; $(uname -sr)"
-  echo "- Compiler: $(c++ --version | head -1); flags: $(grep -E '^CMAKE_CXX_FLAGS_RELEASE:' build/CMakeCache.txt | cut -d= -f2-); FABRIC_ARCH: $(grep -E '^FABRIC_ARCH:' build/CMakeCache.txt | cut -d= -f2-) (-march, with -mno-avx512f)"
+  echo "- Compiler: $(c++ --version | head -1); flags: $(grep -E '^CMAKE_CXX_FLAGS_RELEASE:' build/CMakeCache.txt | cut -d= -f2-); FABRIC_ARCH: $(grep -E '^FABRIC_ARCH:' build/CMakeCache.txt | cut -d= -f2-) (-march, with -mno-avx512f); eight-lane AVX-512 membrane kernels: $(grep -qE '^FABRIC_TARGET_AVX512:[A-Z]*=1$' build/CMakeCache.txt && echo yes || echo no)"
   echo "- Commit: $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- sim bench || echo ' (with local changes)')"
   echo "- Date: $(date -u '+%Y-%m-%d %H:%M UTC')"
   echo "- Load average at the end of the run: $(cut -d' ' -f1-3 /proc/loadavg) (the machine is shared: tails are noisy)"
