@@ -32,6 +32,8 @@ const char* const kUsage =
     "  --tolerance T    PCG relative tolerance of the timing scenes (default 1e-3)\n"
     "  --peers-dir DIR  prebuilt peer programs (peers mode)\n"
     "  --no-progress    no progress bar on stderr\n"
+    "  --per-step       scaling: each timed step's time, PCG iterations and contact events\n"
+    "                   in scaling_steps_N.csv\n"
     "  -h, --help       this text; `fabric-bench MODE --help` for one mode\n";
 
 }  // namespace

@@ -13,14 +13,17 @@
 namespace fabric::bench {
 
 const char* const kScalingHelp =
-    "fabric-bench scaling [--quick] [--full] [--steps N] [--threads 1|2] [--tolerance T] [--out DIR]\n"
+    "fabric-bench scaling [--quick] [--full] [--steps N] [--threads 1|2] [--tolerance T] [--per-step]\n"
+    "                     [--out DIR]\n"
     "  Step time of the figure-8 scene (examples/figure8-press.json at 16², 32², 64², 128²: the\n"
     "  paper's cloth with bending and viscosity, edges x- and y- pinned, dt 1 ms, PCG tolerance T,\n"
-    "  default 1e-4) while its fingertip presses and strokes (t = 0.5 s to 2 s): median, p99,\n"
+    "  default 1e-3) while its fingertip presses and strokes (t = 0.5 s to 2 s): median, p99,\n"
     "  p99.9 of every step timed alone, and the split into update / PCG / rest (medians of a\n"
     "  second, instrumented pass). --quick: 16² and 32², 300 steps. --steps N: timed steps per\n"
     "  size (default 1500, 1000 at 128²), after 500 untimed steps. --size N: that grid only.\n"
-    "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md.\n";
+    "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md; with --per-step also\n"
+    "  scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
+    "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail).\n";
 
 namespace {
 
@@ -93,6 +96,16 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
              std::to_string(times.energy_corrected), std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex),
              CsvNumber(Summarise(times.contacts).mean)});
+    if (options.per_step) {
+      CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released"});
+      for (size_t k = 0; k < times.step_us.size(); ++k) {
+        steps_csv.Row({std::to_string(warmup + static_cast<long>(k) + 1),
+                       CsvNumber((warmup + static_cast<double>(k) + 1) * model->dt), CsvNumber(times.step_us[k]),
+                       CsvNumber(times.iterations[k]), CsvNumber(times.contacts[k]), CsvNumber(times.caught[k]),
+                       CsvNumber(times.released[k])});
+      }
+      report.Csv("scaling_steps_" + std::to_string(n) + ".csv", steps_csv);
+    }
     cats.push_back(std::to_string(n) + "²");
     update.y.push_back(su.median);
     pcg.y.push_back(sp.median);

@@ -44,6 +44,8 @@ Result<BenchOptions> ParseOptions(int argc, char** argv) {
       o.full = true;
     } else if (a == "--no-progress") {
       o.progress = false;
+    } else if (a == "--per-step") {
+      o.per_step = true;
     } else if (a == "--out" || a == "--peers-dir" || a == "--peers-src") {
       auto v = value();
       if (!v) return Error{v.error()};

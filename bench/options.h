@@ -14,6 +14,7 @@ struct BenchOptions {
   bool quick = false;      // short smoke configuration
   bool full = false;       // add the largest (slow) configurations
   bool progress = true;    // progress bar on stderr
+  bool per_step = false;   // scaling: every timed step in scaling_steps_N.csv
   bool help = false;
   std::string out = "bench-out";  // results folder (CSV, SVG, a Markdown fragment per mode)
   int threads = 1;         // solver threads (2: the step split over a second core, the SSOR sweeping two halves)

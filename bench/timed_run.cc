@@ -25,17 +25,32 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
   StepTimes t;
   t.step_us.reserve(static_cast<size_t>(steps));
   t.iterations.reserve(static_cast<size_t>(steps));
+  // which vertices touched a fingertip after the last step and after this one (the contact
+  // events that set the PCG's tail: bench/README.md)
+  std::vector<char> touched(static_cast<size_t>(model.num_vertices), 0), touching(touched.size(), 0);
   for (long k = 0; k < warmup + steps; ++k) {
     sim::SetFingersFromPaths(model, state);
     const auto t0 = Clock::now();
     const sim::StepStatus status = sim::Step(model, state);
     const auto t1 = Clock::now();
+    std::fill(touching.begin(), touching.end(), 0);
+    double contacts = 0;
+    for (const sim::FingerState& f : state.fingers) {
+      contacts += static_cast<double>(f.contacts.size());
+      for (int i : f.contacts) touching[static_cast<size_t>(i)] = 1;
+    }
+    double caught = 0, released = 0;
+    for (size_t i = 0; i < touching.size(); ++i) {
+      caught += touching[i] && !touched[i];
+      released += touched[i] && !touching[i];
+    }
+    touched.swap(touching);
     if (k < warmup) continue;
     t.step_us.push_back(Micros(t0, t1));
     t.iterations.push_back(state.last_solve.iterations);
-    double touching = 0;
-    for (const sim::FingerState& f : state.fingers) touching += static_cast<double>(f.contacts.size());
-    t.contacts.push_back(touching);
+    t.contacts.push_back(contacts);
+    t.caught.push_back(caught);
+    t.released.push_back(released);
     if (status == sim::StepStatus::kNotConverged) ++t.not_converged;
     if (status == sim::StepStatus::kEnergyGrowth) ++t.energy_corrected;
     if (sim::Rejected(status)) ++t.rejected;

@@ -13,6 +13,7 @@ struct StepTimes {
   std::vector<double> step_us;   // wall time of each Step call, µs
   std::vector<double> iterations;  // PCG iterations per step
   std::vector<double> contacts;    // vertices touching a fingertip, per step
+  std::vector<double> caught, released;  // vertices that came into / left the fingertips' contact sets
   long not_converged = 0, rejected = 0;
   long energy_corrected = 0;  // kEnergyGrowth: taken after the energy guard corrected them
 };

@@ -1,5 +1,5 @@
 # fabric-bench: the CSV and SVG writers, the stability harness, and the program itself.
-foreach(name csv options svg_plot stability)
+foreach(name csv options svg_plot stability timed_run)
   fabric_add_test(bench_${name}_test SOURCES ${name}_test.cc LIBS fabric_bench_lib)
   target_include_directories(bench_${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
