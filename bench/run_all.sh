@@ -75,7 +75,9 @@ if command -v valgrind > /dev/null; then
   [ -n "$quick" ] && sizes="16"
   {
     printf '%s\n' "Instructions per step, counted by callgrind inside \`sim::Step\` only (client requests around" \
-      "the $cg_steps counted steps: \`valgrind --tool=callgrind --collect-atstart=no $bin work --size N --steps $cg_steps\`):"
+      "the $cg_steps counted steps: \`valgrind --tool=callgrind --collect-atstart=no $bin work --size N --steps $cg_steps\`;" \
+      "valgrind's processor has no AVX-512, so where the build has the eight-lane membrane kernels these are the" \
+      "counts of the four-lane path, which gives the same results):"
     echo
     echo "| vertices | instructions per step |"
     echo "|---|---|"
