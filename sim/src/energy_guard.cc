@@ -106,7 +106,8 @@ double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<do
 
 double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
-                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept {
+                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation, double* stress, int begin,
+                           int end) noexcept {
   double e = 0.0;
   int k = begin;
 #if FABRIC_LANES8
@@ -125,7 +126,8 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
       r[m] = AllHaveRotation(p[m], b[m]->count) ? p[m].r : GatherRotations(*b[m], rotation);
     }
     V4 energy[2];
-    EnergiesPair(el, r, c, elasticity, energy);
+    EnergiesAndStressPair(el, r, c, elasticity, energy,
+                          {stress + k * kStressDoubles, stress + (k + 1) * kStressDoubles});
     e += SumOfLanes(energy[0], b[0]->count);
     e += SumOfLanes(energy[1], b[1]->count);
   }
@@ -139,7 +141,7 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
     StoreRotations(b, p, fallback, rotation);
     // the rotations just stored are p's unless a lane's triangle collapsed (and kept another)
     const RotationLanes r = AllHaveRotation(p, b.count) ? p.r : GatherRotations(b, rotation);
-    e += SumOfLanes(Energies(el, r, c, model.elasticity), b.count);
+    e += SumOfLanes(EnergiesAndStress(el, r, c, model.elasticity, stress + k * kStressDoubles), b.count);
   }
   return e;
 }

@@ -29,11 +29,13 @@ double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, in
 double MembraneEnergyWith(const Model& model, const std::vector<Eigen::Matrix<double, 3, 2>>& rotation,
                           const Eigen::VectorXd& x) noexcept;
 // Membrane energy of the triangle batches [begin, end) of model.split.lanes at x with the polar
-// rotations of x, which it stores in `rotation`; `fallback` is the rotation of a collapsed
-// triangle, as in ComputeForces (state.rotation).
+// rotations of x, which it stores in `rotation`, and the batches' stress there, which it stores
+// in `stress` (kStressDoubles a batch, batch k at stress + k kStressDoubles); `fallback` is the
+// rotation of a collapsed triangle, as in ComputeForces (state.rotation).
 double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            const std::vector<Eigen::Matrix<double, 3, 2>>& fallback,
-                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation, int begin, int end) noexcept;
+                           std::vector<Eigen::Matrix<double, 3, 2>>& rotation, double* stress, int begin,
+                           int end) noexcept;
 
 // product = K_b x on the vertex rows [begin, end), and those rows' share of the bending energy,
 // ½ Σ_i x_i · (K_b x)_i: the energy at x, and the product whose negative is the bending force

@@ -40,56 +40,84 @@ FABRIC_INLINE void ScatterTriangle(State& state, const TriangleLanes& b, const i
   }
 }
 
-// The membrane of four triangles: their rotations (kRecompute; a collapsed triangle keeps the
-// last one), forces and geometric stiffness in the lanes of one kernel call, then each
-// triangle's scatter
-void AddBatch(const Model& model, State& state, const TriangleLanes& b, RotationUpdate rotations,
-              Tangent tangent) noexcept {
-  const internal::ElementLanes e = internal::LoadElements(b);
-  const internal::CornerLanes c = internal::GatherCorners(b, state.x.data());
-  if (rotations == RotationUpdate::kRecompute) {
-    internal::StoreRotations(b, internal::Polar(e, c), state.rotation, state.rotation);
+// The stress of batch k to take from the energy guard (ComputeForces' guard_stress), or null
+// where a contact moved one of its triangles this step
+const double* GuardStress(const State& state, const TriangleLanes& b, int k, bool guard_stress) noexcept {
+  if (!guard_stress) return nullptr;
+  for (int lane = 0; lane < b.count; ++lane) {
+    if (state.triangle_stamp[b.t[lane]] == state.guard_stamp) return nullptr;
   }
+  return state.guard_stress.data() + k * internal::kStressDoubles;
+}
+
+// The membrane of four triangles: their rotations (kRecompute; a collapsed triangle keeps the
+// last one), forces and geometric stiffness in the lanes of one kernel call (from the given
+// stress, or from the corners' positions), then each triangle's scatter
+void AddBatch(const Model& model, State& state, const TriangleLanes& b, RotationUpdate rotations,
+              Tangent tangent, const double* stress) noexcept {
+  const internal::ElementLanes e = internal::LoadElements(b);
   internal::ForceLanes out;
-  internal::Forces(e, internal::GatherRotations(b, state.rotation), c, model.elasticity,
-                   tangent == Tangent::kWithGeometric, out);
+  if (stress) {
+    internal::ForcesFromStress(e, internal::GatherRotations(b, state.rotation), stress,
+                               tangent == Tangent::kWithGeometric, out);
+  } else {
+    const internal::CornerLanes c = internal::GatherCorners(b, state.x.data());
+    if (rotations == RotationUpdate::kRecompute) {
+      internal::StoreRotations(b, internal::Polar(e, c), state.rotation, state.rotation);
+    }
+    internal::Forces(e, internal::GatherRotations(b, state.rotation), c, model.elasticity,
+                     tangent == Tangent::kWithGeometric, out);
+  }
   for (int lane = 0; lane < b.count; ++lane) ScatterTriangle(state, b, out, lane);
 }
 
 // Batches [begin, end) in turn: two at a time where the target and the processor have the
 // eight-lane kernels (membrane_lanes8.h), which give the same results bit for bit
-void AddBatches(const Model& model, State& state, int begin, int end, RotationUpdate rotations,
-                Tangent tangent) noexcept {
+void AddBatches(const Model& model, State& state, int begin, int end, RotationUpdate rotations, Tangent tangent,
+                bool guard_stress) noexcept {
   const std::vector<TriangleLanes>& lanes = model.split.lanes;
+  const bool geometric = tangent == Tangent::kWithGeometric;
   int k = begin;
 #if FABRIC_LANES8
   const internal::Elasticity elasticity = internal::ElasticityOf(model.elasticity);
   for (const int pairs_end = internal::Lanes8Available() ? end : begin; k + 1 < pairs_end; k += 2) {
     const TriangleLanes* b[2] = {&lanes[k], &lanes[k + 1]};
     const internal::ElementLanes e[2] = {internal::LoadElements(*b[0]), internal::LoadElements(*b[1])};
-    const internal::CornerLanes c[2] = {internal::GatherCorners(*b[0], state.x.data()),
-                                        internal::GatherCorners(*b[1], state.x.data())};
-    if (rotations == RotationUpdate::kRecompute) {
-      internal::PolarLanes p[2];
-      internal::PolarPair(e, c, p);
-      for (int m = 0; m < 2; ++m) internal::StoreRotations(*b[m], p[m], state.rotation, state.rotation);
-    }
-    const internal::RotationLanes r[2] = {internal::GatherRotations(*b[0], state.rotation),
-                                          internal::GatherRotations(*b[1], state.rotation)};
+    const double* const stress[2] = {GuardStress(state, *b[0], k, guard_stress),
+                                     GuardStress(state, *b[1], k + 1, guard_stress)};
     internal::ForceLanes out[2];
-    internal::ForcesPair(e, r, c, elasticity, tangent == Tangent::kWithGeometric, out);
+    if (stress[0] && stress[1]) {
+      const internal::RotationLanes r[2] = {internal::GatherRotations(*b[0], state.rotation),
+                                            internal::GatherRotations(*b[1], state.rotation)};
+      internal::ForcesFromStressPair(e, r, stress, geometric, out);
+    } else {
+      const internal::CornerLanes c[2] = {internal::GatherCorners(*b[0], state.x.data()),
+                                          internal::GatherCorners(*b[1], state.x.data())};
+      if (rotations == RotationUpdate::kRecompute) {
+        internal::PolarLanes p[2];
+        internal::PolarPair(e, c, p);
+        for (int m = 0; m < 2; ++m) internal::StoreRotations(*b[m], p[m], state.rotation, state.rotation);
+      }
+      const internal::RotationLanes r[2] = {internal::GatherRotations(*b[0], state.rotation),
+                                            internal::GatherRotations(*b[1], state.rotation)};
+      internal::ForcesPair(e, r, c, elasticity, geometric, out);
+    }
     for (int m = 0; m < 2; ++m) {
       for (int lane = 0; lane < b[m]->count; ++lane) ScatterTriangle(state, *b[m], out[m], lane);
     }
   }
 #endif
-  for (; k < end; ++k) AddBatch(model, state, lanes[k], rotations, tangent);
+  for (; k < end; ++k) {
+    AddBatch(model, state, lanes[k], rotations, tangent, GuardStress(state, lanes[k], k, guard_stress));
+  }
 }
 
 }  // namespace
 
 void ComputeForces(const Model& model, State& state, RotationUpdate rotations, Tangent tangent,
-                   const Eigen::VectorXd* bending_product) noexcept {
+                   const Eigen::VectorXd* bending_product, bool guard_stress) noexcept {
+  // the guard's stress belongs to the rotations it left (kFrozen)
+  guard_stress = guard_stress && rotations == RotationUpdate::kFrozen;
   const ThreadSplit& split = model.split;
   const int nv = model.num_vertices;
   // each part clears its own rows and adds its own triangles (whose first write to a block
@@ -100,9 +128,10 @@ void ComputeForces(const Model& model, State& state, RotationUpdate rotations, T
     state.force.segment(3 * v_begin, 3 * (v_end - v_begin)).setZero();
     const int l_begin = part == 0 ? 0 : split.lanes_part0_end;
     const int l_end = part == 0 ? split.lanes_part0_end : split.lanes_part1_end;
-    AddBatches(model, state, l_begin, l_end, rotations, tangent);
+    AddBatches(model, state, l_begin, l_end, rotations, tangent, guard_stress);
   });
-  AddBatches(model, state, split.lanes_part1_end, static_cast<int>(split.lanes.size()), rotations, tangent);
+  AddBatches(model, state, split.lanes_part1_end, static_cast<int>(split.lanes.size()), rotations, tangent,
+             guard_stress);
   if (!model.components.bending && !model.components.gravity) return;
   internal::ParallelFor(state, nv, [&](int begin, int end, int) {
     if (model.components.bending && bending_product) {

@@ -149,14 +149,20 @@ FABRIC_INLINE PolarLanesOf<V> PolarOf(const ElementLanesOf<V>& e, const CornerLa
   return {{cs * w0 + sn * w1, cs * w1 - sn * w0}, nn, l1_squared, r_squared, scale};
 }
 
-// ½ A ε'σ, the membrane energy of each lane under the rotation r
+// ½ A ε'σ, the membrane energy of each lane under the rotation r, and its stress σ
+template <typename V, typename C>
+FABRIC_INLINE V EnergiesAndStressOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>& r, const CornerLanesOf<V>& c,
+                                    const C& elasticity, StressLanesOf<V>& s) noexcept {
+  // ½ u' K u with K = A B' C B is ½ A ε' C ε
+  const StrainLanesOf<V> strain = StrainOf(e, r, c);
+  s = StressOf(strain, elasticity);
+  return SplatAs<V>(0.5) * e.area * (strain.e11 * s.s11 + strain.e22 * s.s22 + strain.e12 * s.s12);
+}
 template <typename V, typename C>
 FABRIC_INLINE V EnergiesOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>& r, const CornerLanesOf<V>& c,
                            const C& elasticity) noexcept {
-  // ½ u' K u with K = A B' C B is ½ A ε' C ε
-  const StrainLanesOf<V> strain = StrainOf(e, r, c);
-  const StressLanesOf<V> s = StressOf(strain, elasticity);
-  return SplatAs<V>(0.5) * e.area * (strain.e11 * s.s11 + strain.e22 * s.s22 + strain.e12 * s.s12);
+  StressLanesOf<V> s;
+  return EnergiesAndStressOf(e, r, c, elasticity, s);
 }
 
 template <typename V>
@@ -183,10 +189,10 @@ FABRIC_INLINE void GeometricFromStressOf(const ElementLanesOf<V>& e, V s11, V s2
   out.g00 = e.area * (m11 + SplatAs<V>(2.0) * m12 + m22);
 }
 
-template <typename V, typename C>
-FABRIC_INLINE void ForcesOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>& r, const CornerLanesOf<V>& c,
-                            const C& elasticity, bool geometric, ForceLanesOf<V>& out) noexcept {
-  const StressLanesOf<V> s = StressOf(StrainOf(e, r, c), elasticity);
+// the forces and geometric stiffness from the lanes' stress σ (ForcesOf's second half)
+template <typename V>
+FABRIC_INLINE void ForcesFromStressOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>& r,
+                                      const StressLanesOf<V>& s, bool geometric, ForceLanesOf<V>& out) noexcept {
   // f_k = -A R B_k' σ with B_k' σ = (g_k,x σ11 + g_k,y σ12, g_k,y σ22 + g_k,x σ12)
   const V zero = SplatAs<V>(0.0);
   const V gx[3] = {zero - (e.g1x + e.g2x), e.g1x, e.g2x};
@@ -201,6 +207,11 @@ FABRIC_INLINE void ForcesOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>
   } else {
     out.g00 = out.g01 = out.g02 = out.g11 = out.g12 = out.g22 = zero;
   }
+}
+template <typename V, typename C>
+FABRIC_INLINE void ForcesOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>& r, const CornerLanesOf<V>& c,
+                            const C& elasticity, bool geometric, ForceLanesOf<V>& out) noexcept {
+  ForcesFromStressOf(e, r, StressOf(StrainOf(e, r, c), elasticity), geometric, out);
 }
 
 }  // namespace fabric::sim::internal

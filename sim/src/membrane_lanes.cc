@@ -101,6 +101,19 @@ V4 Energies(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c,
   return EnergiesOf(e, r, c, elasticity);
 }
 
+V4 EnergiesAndStress(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c,
+                     const Eigen::Matrix3d& elasticity, double* stress) noexcept {
+  StressLanes s;
+  const V4 energy = EnergiesAndStressOf(e, r, c, elasticity, s);
+  StoreStress(s, stress);
+  return energy;
+}
+
+void ForcesFromStress(const ElementLanes& e, const RotationLanes& r, const double* stress, bool geometric,
+                      ForceLanes& out) noexcept {
+  ForcesFromStressOf(e, r, LoadStress(stress), geometric, out);
+}
+
 void GeometricFromStress(const ElementLanes& e, V4 s11, V4 s22, V4 s12, ForceLanes& out) noexcept {
   GeometricFromStressOf(e, s11, s22, s12, out);
 }

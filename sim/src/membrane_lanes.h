@@ -70,11 +70,29 @@ void StoreRotations(const TriangleLanes& b, const PolarLanes& p,
 // ½ A ε'σ, the membrane energy of each lane under the rotation r
 V4 Energies(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c, const Eigen::Matrix3d& elasticity) noexcept;
 
+// The lanes' co-rotated stress (σ11, σ22, σ12) as kept between steps: twelve doubles a batch,
+// σ11 of the four lanes, then σ22, then σ12 (State::guard_stress)
+constexpr int kStressDoubles = 12;
+using StressLanes = StressLanesOf<V4>;
+FABRIC_INLINE void StoreStress(const StressLanes& s, double* out) noexcept {
+  Store(out, s.s11), Store(out + 4, s.s22), Store(out + 8, s.s12);
+}
+FABRIC_INLINE StressLanes LoadStress(const double* in) noexcept { return {Load(in), Load(in + 4), Load(in + 8)}; }
+
+// Energies, with the lanes' stress into `stress` (kStressDoubles)
+V4 EnergiesAndStress(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c,
+                     const Eigen::Matrix3d& elasticity, double* stress) noexcept;
+
 // The force on each corner and the geometric stiffness's scalars A g_a' σ⁺ g_b (zero unless
 // `geometric`), lane by lane
 void Forces(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c, const Eigen::Matrix3d& elasticity,
             bool geometric, ForceLanes& out) noexcept;
 Eigen::Matrix3d GeometricOfLane(const ForceLanes& f, int lane) noexcept;
+
+// Forces from the lanes' stress as EnergiesAndStress stored it, the same to the bit as Forces
+// at the positions and rotations it had
+void ForcesFromStress(const ElementLanes& e, const RotationLanes& r, const double* stress, bool geometric,
+                      ForceLanes& out) noexcept;
 
 // A g_a' σ⁺ g_b from a co-rotated stress in Voigt form (σ11, σ22, σ12) in every lane
 void GeometricFromStress(const ElementLanes& e, V4 s11, V4 s22, V4 s12, ForceLanes& out) noexcept;

@@ -33,6 +33,13 @@ CornerLanesOf<V8> Join(const CornerLanes (&c)[2]) noexcept {
   return {Join(c[0].x0, c[1].x0), Join(c[0].x1, c[1].x1), Join(c[0].x2, c[1].x2)};
 }
 RotationLanesOf<V8> Join(const RotationLanes (&r)[2]) noexcept { return {Join(r[0].a, r[1].a), Join(r[0].b, r[1].b)}; }
+void Split(const ForceLanesOf<V8>& f, ForceLanes (&out)[2]) noexcept {
+  for (int k = 0; k < 3; ++k) out[0].f[k] = Low(f.f[k]), out[1].f[k] = High(f.f[k]);
+  out[0].g00 = Low(f.g00), out[0].g01 = Low(f.g01), out[0].g02 = Low(f.g02);
+  out[0].g11 = Low(f.g11), out[0].g12 = Low(f.g12), out[0].g22 = Low(f.g22);
+  out[1].g00 = High(f.g00), out[1].g01 = High(f.g01), out[1].g02 = High(f.g02);
+  out[1].g11 = High(f.g11), out[1].g12 = High(f.g12), out[1].g22 = High(f.g22);
+}
 
 }  // namespace
 
@@ -56,17 +63,25 @@ void ForcesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const C
                 const Elasticity& elasticity, bool geometric, ForceLanes (&out)[2]) noexcept {
   ForceLanesOf<V8> f;
   ForcesOf(Join(e), Join(r), Join(c), elasticity, geometric, f);
-  for (int k = 0; k < 3; ++k) out[0].f[k] = Low(f.f[k]), out[1].f[k] = High(f.f[k]);
-  out[0].g00 = Low(f.g00), out[0].g01 = Low(f.g01), out[0].g02 = Low(f.g02);
-  out[0].g11 = Low(f.g11), out[0].g12 = Low(f.g12), out[0].g22 = Low(f.g22);
-  out[1].g00 = High(f.g00), out[1].g01 = High(f.g01), out[1].g02 = High(f.g02);
-  out[1].g11 = High(f.g11), out[1].g12 = High(f.g12), out[1].g22 = High(f.g22);
+  Split(f, out);
 }
 
-void EnergiesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
-                  const Elasticity& elasticity, V4 (&out)[2]) noexcept {
-  const V8 energy = EnergiesOf(Join(e), Join(r), Join(c), elasticity);
+void EnergiesAndStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                           const Elasticity& elasticity, V4 (&out)[2], double* const (&stress)[2]) noexcept {
+  StressLanesOf<V8> s;
+  const V8 energy = EnergiesAndStressOf(Join(e), Join(r), Join(c), elasticity, s);
   out[0] = Low(energy), out[1] = High(energy);
+  StoreStress({Low(s.s11), Low(s.s22), Low(s.s12)}, stress[0]);
+  StoreStress({High(s.s11), High(s.s22), High(s.s12)}, stress[1]);
+}
+
+void ForcesFromStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const double* const (&stress)[2],
+                          bool geometric, ForceLanes (&out)[2]) noexcept {
+  const StressLanes s0 = LoadStress(stress[0]), s1 = LoadStress(stress[1]);
+  const StressLanesOf<V8> s{Join(s0.s11, s1.s11), Join(s0.s22, s1.s22), Join(s0.s12, s1.s12)};
+  ForceLanesOf<V8> f;
+  ForcesFromStressOf(Join(e), Join(r), s, geometric, f);
+  Split(f, out);
 }
 
 }  // namespace fabric::sim::internal

@@ -24,9 +24,14 @@ void PolarPair(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes
 void ForcesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
                 const Elasticity& elasticity, bool geometric, ForceLanes (&out)[2]) noexcept;
 
-// EnergiesOf of batches 0 and 1
-void EnergiesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
-                  const Elasticity& elasticity, V4 (&out)[2]) noexcept;
+// EnergiesAndStressOf of batches 0 and 1, their stress into stress[0] and stress[1]
+// (kStressDoubles each)
+void EnergiesAndStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                           const Elasticity& elasticity, V4 (&out)[2], double* const (&stress)[2]) noexcept;
+
+// ForcesFromStressOf of batches 0 and 1 from their stored stress
+void ForcesFromStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const double* const (&stress)[2],
+                          bool geometric, ForceLanes (&out)[2]) noexcept;
 
 }  // namespace fabric::sim::internal
 

@@ -2,6 +2,7 @@
 
 #include "cholmod_solver.h"
 #include "energy_guard.h"
+#include "membrane_lanes.h"
 #include "worker_pair.h"
 #include "fabric/config.h"
 
@@ -89,6 +90,8 @@ State MakeState(const Model& model) {
   s.trial_v = Eigen::VectorXd::Zero(n);
   s.trial_dv = Eigen::VectorXd::Zero(n);
   s.trial_rotation = s.rotation;
+  s.guard_stress.assign(internal::kStressDoubles * model.split.lanes.size(), 0.0);
+  s.trial_stress = s.guard_stress;
   s.triangle_stamp.assign(model.num_triangles, 0);
   s.vertex_stamp.assign(model.num_vertices, 0);
   if (model.solver.threads == 2) s.workers = std::make_shared<internal::WorkerPair>();

@@ -131,7 +131,8 @@ EndEnergy TrialEnergy(const Model& model, State& state) noexcept {
     const int batches = static_cast<int>(model.split.lanes.size());
     const internal::Range t = internal::Half(batches, k), v = internal::Half(model.num_vertices, k);
     part[k].elastic =
-        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation, t.begin, t.end);
+        internal::MembraneEnergyPolar(model, state.trial_x, state.rotation, state.trial_rotation,
+                                      state.trial_stress.data(), t.begin, t.end);
     if (model.components.bending) {
       part[k].elastic +=
           internal::BendingEnergyAndProduct(model, state.trial_x, state.guard_bending, v.begin, v.end);
@@ -278,7 +279,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
     // only the triangles around the contact vertices moved since the guard's polar rotations
     elastic0 = state.guard_elastic + internal::RefreshAroundContacts(model, state);
     ComputeForces(model, state, RotationUpdate::kFrozen, Tangent::kWithGeometric,
-                  c.bending ? &state.guard_bending : nullptr);
+                  c.bending ? &state.guard_bending : nullptr, /*guard_stress=*/true);
   } else {
     ComputeForces(model, state, RotationUpdate::kRecompute);
     if (guard) {
@@ -340,6 +341,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
     state.x = state.trial_x;
     // the rotations at the new positions are the next step's (see `reuse`)
     state.rotation.swap(state.trial_rotation);
+    state.guard_stress.swap(state.trial_stress);
     state.guard_x = state.x;
     state.guard_elastic = elastic1;
     state.guard_valid = true;

@@ -1,7 +1,8 @@
-// The eight-lane membrane kernels (two batches at once, AVX-512) against the four-lane ones:
-// the same results bit for bit, which the step relies on (a triangle's rotation is the same
-// whichever loop computed it). Where the target or the processor has no AVX-512 there is
-// nothing to compare.
+// The membrane kernels' results that the step takes as the same to the bit: the forces from the
+// stress the energy guard keeps and those from the positions, and the eight-lane kernels (two
+// batches at once, AVX-512; where the target or the processor has none, there is nothing to
+// compare) against the four-lane ones (a triangle's rotation is the same whichever loop
+// computed it).
 #include <cstring>
 #include <random>
 
@@ -12,8 +13,6 @@
 
 namespace fabric::sim::internal {
 namespace {
-
-#if FABRIC_LANES8
 
 V4 Random4(std::mt19937& rng, double scale) {
   std::uniform_real_distribution<double> u(-scale, scale);
@@ -43,12 +42,42 @@ bool SameBits(const V4& a, const V4& b) { return std::memcmp(&a, &b, sizeof(V4))
 bool SameBits(const Lanes3& a, const Lanes3& b) {
   return SameBits(a.x, b.x) && SameBits(a.y, b.y) && SameBits(a.z, b.z);
 }
+bool SameBits(const ForceLanes& a, const ForceLanes& b) {
+  for (int k = 0; k < 3; ++k) {
+    if (!SameBits(a.f[k], b.f[k])) return false;
+  }
+  return SameBits(a.g00, b.g00) && SameBits(a.g01, b.g01) && SameBits(a.g02, b.g02) && SameBits(a.g11, b.g11) &&
+         SameBits(a.g12, b.g12) && SameBits(a.g22, b.g22);
+}
+
+Eigen::Matrix3d Elasticity3() {
+  Eigen::Matrix3d c;
+  c << 520.0, 150.0, 3.0, 150.0, 410.0, -2.0, 3.0, -2.0, 41.0;
+  return c;
+}
+
+TEST(MembraneLanes, ForcesFromTheKeptStressAreTheForcesFromThePositions) {
+  std::mt19937 rng(11);
+  const Eigen::Matrix3d c = Elasticity3();
+  for (int round = 0; round < 200; ++round) {
+    const ElementLanes e = RandomElements(rng);
+    const CornerLanes corners = RandomCorners(rng, round % 2 == 1);
+    const RotationLanes r = Polar(e, corners).r;
+    double stress[kStressDoubles];
+    ASSERT_TRUE(SameBits(EnergiesAndStress(e, r, corners, c, stress), Energies(e, r, corners, c)));
+    ForceLanes from_positions, from_stress;
+    Forces(e, r, corners, c, true, from_positions);
+    ForcesFromStress(e, r, stress, true, from_stress);
+    ASSERT_TRUE(SameBits(from_positions, from_stress)) << "round " << round;
+  }
+}
+
+#if FABRIC_LANES8
 
 TEST(MembraneLanes8, TwoBatchesAtOnceGiveTheFourLaneResultsBitForBit) {
   if (!Lanes8Available()) GTEST_SKIP() << "this processor has no AVX-512: the step runs the four-lane kernels only";
   std::mt19937 rng(7);
-  Eigen::Matrix3d c;
-  c << 520.0, 150.0, 3.0, 150.0, 410.0, -2.0, 3.0, -2.0, 41.0;
+  const Eigen::Matrix3d c = Elasticity3();
   const Elasticity elasticity = ElasticityOf(c);
   int compared = 0;
   for (int round = 0; round < 200; ++round) {
@@ -60,7 +89,10 @@ TEST(MembraneLanes8, TwoBatchesAtOnceGiveTheFourLaneResultsBitForBit) {
     ForceLanes f[2];
     ForcesPair(e, r, corners, elasticity, true, f);
     V4 energy[2];
-    EnergiesPair(e, r, corners, elasticity, energy);
+    double stress[2][kStressDoubles];
+    EnergiesAndStressPair(e, r, corners, elasticity, energy, {stress[0], stress[1]});
+    ForceLanes from_stress[2];
+    ForcesFromStressPair(e, r, {stress[0], stress[1]}, true, from_stress);
     for (int m = 0; m < 2; ++m) {
       const PolarLanes p4 = Polar(e[m], corners[m]);
       ASSERT_TRUE(SameBits(p4.r.a, p[m].r.a) && SameBits(p4.r.b, p[m].r.b)) << "round " << round << " batch " << m;
@@ -68,10 +100,16 @@ TEST(MembraneLanes8, TwoBatchesAtOnceGiveTheFourLaneResultsBitForBit) {
                   SameBits(p4.l1_squared, p[m].l1_squared) && SameBits(p4.r_squared, p[m].r_squared));
       ForceLanes f4;
       Forces(e[m], r[m], corners[m], c, true, f4);
-      for (int k = 0; k < 3; ++k) ASSERT_TRUE(SameBits(f4.f[k], f[m].f[k])) << "round " << round << " corner " << k;
-      ASSERT_TRUE(SameBits(f4.g00, f[m].g00) && SameBits(f4.g01, f[m].g01) && SameBits(f4.g02, f[m].g02) &&
-                  SameBits(f4.g11, f[m].g11) && SameBits(f4.g12, f[m].g12) && SameBits(f4.g22, f[m].g22));
-      ASSERT_TRUE(SameBits(Energies(e[m], r[m], corners[m], c), energy[m])) << "round " << round;
+      ASSERT_TRUE(SameBits(f4, f[m])) << "round " << round;
+      double stress4[kStressDoubles];
+      const V4 energy4 = EnergiesAndStress(e[m], r[m], corners[m], c, stress4);
+      ASSERT_TRUE(SameBits(energy4, energy[m]) && SameBits(Energies(e[m], r[m], corners[m], c), energy4))
+          << "round " << round;
+      ASSERT_EQ(std::memcmp(stress4, stress[m], sizeof stress4), 0) << "round " << round;
+      // the forces from the stress the energies kept are the forces from the positions
+      ForceLanes f4_from_stress;
+      ForcesFromStress(e[m], r[m], stress4, true, f4_from_stress);
+      ASSERT_TRUE(SameBits(f4, f4_from_stress) && SameBits(f4, from_stress[m])) << "round " << round;
       ++compared;
     }
   }

@@ -18,9 +18,12 @@ enum class Tangent {
 // is ∂f/∂x ≈ -(K_m + K_g + K_b ⊗ I3). kRecompute takes each triangle's rotation from the
 // polar decomposition at state.x and stores it; kFrozen keeps state.rotation. bending_product,
 // if given, is (K_b ⊗ I3) state.x, already at hand (the energy guard's), and the bending force
-// is its negative.
+// is its negative. guard_stress (with kFrozen): the membrane stress of each triangle batch is
+// state.guard_stress, the energy guard's at these positions and rotations, except in the batches
+// with a triangle this step's contacts moved (state.triangle_stamp == state.guard_stamp), whose
+// stress is computed again; the forces are the same to the bit.
 void ComputeForces(const Model& model, State& state, RotationUpdate rotations,
                    Tangent tangent = Tangent::kWithGeometric,
-                   const Eigen::VectorXd* bending_product = nullptr) noexcept;
+                   const Eigen::VectorXd* bending_product = nullptr, bool guard_stress = false) noexcept;
 
 }  // namespace fabric::sim

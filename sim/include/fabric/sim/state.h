@@ -146,11 +146,14 @@ struct State {
   double guard_elastic = 0.0;  // membrane + bending energy at guard_x, J
   // K_b guard_x, N (the bending force there is its negative); during a step, K_b trial_x
   Eigen::VectorXd guard_bending;  // (3 nv)
-  bool guard_valid = false;    // guard_x, guard_elastic, guard_bending and state.rotation belong together
+  bool guard_valid = false;    // guard_x, guard_elastic, guard_bending, guard_stress and state.rotation belong together
   long guard_stamp = 0;        // step attempts, to visit each triangle (and vertex) once per attempt
   std::vector<long> triangle_stamp;  // (nt)
   std::vector<long> vertex_stamp;    // (nv)
   std::vector<Eigen::Matrix<double, 3, 2>> trial_rotation;  // rotations at the trial positions (nt)
+  // the membrane stress (σ11, σ22, σ12) of each triangle batch lane at guard_x with state.rotation,
+  // and at the trial positions (12 doubles a batch: sim/src/membrane_lanes.h, kStressDoubles)
+  std::vector<double> guard_stress, trial_stress;
   Eigen::VectorXd trial_x, trial_v, trial_dv;  // the step before it is committed (3 nv)
 
   std::shared_ptr<CholmodSolver> cholmod;  // only for LinearSolverType::kCholmod
