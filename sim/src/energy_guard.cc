@@ -4,7 +4,6 @@
 
 #include "fabric/sim/membrane.h"
 #include "membrane_lanes.h"
-#include "membrane_lanes8.h"
 #include "system.h"
 
 namespace fabric::sim::internal {
@@ -109,13 +108,12 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
                            std::vector<Eigen::Matrix<double, 3, 2>>& rotation, double* stress, int begin,
                            int end) noexcept {
   double e = 0.0;
-  int k = begin;
-#if FABRIC_LANES8
-  // two batches at a time (membrane_lanes8.h), the same to the bit; the energies added batch by
-  // batch in the same order
+  // two batches at a time (the kernels' pair functions; an odd last batch pairs with itself and
+  // its copy is dropped), the energies added batch by batch
   const Elasticity elasticity = ElasticityOf(model.elasticity);
-  for (const int pairs_end = Lanes8Available() ? end : begin; k + 1 < pairs_end; k += 2) {
-    const TriangleLanes* b[2] = {&model.split.lanes[k], &model.split.lanes[k + 1]};
+  for (int k = begin; k < end; k += 2) {
+    const int k1 = k + 1 < end ? k + 1 : k;
+    const TriangleLanes* b[2] = {&model.split.lanes[k], &model.split.lanes[k1]};
     const ElementLanes el[2] = {LoadElements(*b[0]), LoadElements(*b[1])};
     const CornerLanes c[2] = {GatherCorners(*b[0], x.data()), GatherCorners(*b[1], x.data())};
     PolarLanes p[2];
@@ -123,25 +121,14 @@ double MembraneEnergyPolar(const Model& model, const Eigen::VectorXd& x,
     RotationLanes r[2];
     for (int m = 0; m < 2; ++m) {
       StoreRotations(*b[m], p[m], fallback, rotation);
+      // the rotations just stored are p's unless a lane's triangle collapsed (and kept another)
       r[m] = AllHaveRotation(p[m], b[m]->count) ? p[m].r : GatherRotations(*b[m], rotation);
     }
     V4 energy[2];
     EnergiesAndStressPair(el, r, c, elasticity, energy,
-                          {stress + k * kStressDoubles, stress + (k + 1) * kStressDoubles});
+                          {stress + k * kStressDoubles, stress + k1 * kStressDoubles});
     e += SumOfLanes(energy[0], b[0]->count);
-    e += SumOfLanes(energy[1], b[1]->count);
-  }
-#endif
-  for (; k < end; ++k) {
-    const TriangleLanes& b = model.split.lanes[k];
-    const ElementLanes el = LoadElements(b);
-    const CornerLanes c = GatherCorners(b, x.data());
-    // exactly as ComputeForces(kRecompute) computes them, so that the next step can reuse them
-    const PolarLanes p = Polar(el, c);
-    StoreRotations(b, p, fallback, rotation);
-    // the rotations just stored are p's unless a lane's triangle collapsed (and kept another)
-    const RotationLanes r = AllHaveRotation(p, b.count) ? p.r : GatherRotations(b, rotation);
-    e += SumOfLanes(EnergiesAndStress(el, r, c, model.elasticity, stress + k * kStressDoubles), b.count);
+    if (k1 > k) e += SumOfLanes(energy[1], b[1]->count);
   }
   return e;
 }

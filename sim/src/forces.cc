@@ -2,7 +2,6 @@
 
 #include "fabric/sim/membrane.h"
 #include "membrane_lanes.h"
-#include "membrane_lanes8.h"
 #include "packed.h"
 #include "parallel.h"
 #include "system.h"
@@ -50,41 +49,22 @@ const double* GuardStress(const State& state, const TriangleLanes& b, int k, boo
   return state.guard_stress.data() + k * internal::kStressDoubles;
 }
 
-// The membrane of four triangles: their rotations (kRecompute; a collapsed triangle keeps the
-// last one), forces and geometric stiffness in the lanes of one kernel call (from the given
-// stress, or from the corners' positions), then each triangle's scatter
-void AddBatch(const Model& model, State& state, const TriangleLanes& b, RotationUpdate rotations,
-              Tangent tangent, const double* stress) noexcept {
-  const internal::ElementLanes e = internal::LoadElements(b);
-  internal::ForceLanes out;
-  if (stress) {
-    internal::ForcesFromStress(e, internal::GatherRotations(b, state.rotation), stress,
-                               tangent == Tangent::kWithGeometric, out);
-  } else {
-    const internal::CornerLanes c = internal::GatherCorners(b, state.x.data());
-    if (rotations == RotationUpdate::kRecompute) {
-      internal::StoreRotations(b, internal::Polar(e, c), state.rotation, state.rotation);
-    }
-    internal::Forces(e, internal::GatherRotations(b, state.rotation), c, model.elasticity,
-                     tangent == Tangent::kWithGeometric, out);
-  }
-  for (int lane = 0; lane < b.count; ++lane) ScatterTriangle(state, b, out, lane);
-}
-
-// Batches [begin, end) in turn: two at a time where the target and the processor have the
-// eight-lane kernels (membrane_lanes8.h), which give the same results bit for bit
+// The membrane of batches [begin, end), two at a time (the kernels' pair functions, eight lanes
+// where the processor has AVX-512; an odd last batch pairs with itself and its copy is
+// dropped): their rotations (kRecompute; a collapsed triangle keeps the last one), forces and
+// geometric stiffness (from the energy guard's stress where given, else from the corners'
+// positions), then each triangle's scatter, batch by batch
 void AddBatches(const Model& model, State& state, int begin, int end, RotationUpdate rotations, Tangent tangent,
                 bool guard_stress) noexcept {
   const std::vector<TriangleLanes>& lanes = model.split.lanes;
   const bool geometric = tangent == Tangent::kWithGeometric;
-  int k = begin;
-#if FABRIC_LANES8
   const internal::Elasticity elasticity = internal::ElasticityOf(model.elasticity);
-  for (const int pairs_end = internal::Lanes8Available() ? end : begin; k + 1 < pairs_end; k += 2) {
-    const TriangleLanes* b[2] = {&lanes[k], &lanes[k + 1]};
+  for (int k = begin; k < end; k += 2) {
+    const int k1 = k + 1 < end ? k + 1 : k;
+    const TriangleLanes* b[2] = {&lanes[k], &lanes[k1]};
     const internal::ElementLanes e[2] = {internal::LoadElements(*b[0]), internal::LoadElements(*b[1])};
     const double* const stress[2] = {GuardStress(state, *b[0], k, guard_stress),
-                                     GuardStress(state, *b[1], k + 1, guard_stress)};
+                                     GuardStress(state, *b[1], k1, guard_stress)};
     internal::ForceLanes out[2];
     if (stress[0] && stress[1]) {
       const internal::RotationLanes r[2] = {internal::GatherRotations(*b[0], state.rotation),
@@ -102,13 +82,9 @@ void AddBatches(const Model& model, State& state, int begin, int end, RotationUp
                                             internal::GatherRotations(*b[1], state.rotation)};
       internal::ForcesPair(e, r, c, elasticity, geometric, out);
     }
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < (k1 > k ? 2 : 1); ++m) {
       for (int lane = 0; lane < b[m]->count; ++lane) ScatterTriangle(state, *b[m], out[m], lane);
     }
-  }
-#endif
-  for (; k < end; ++k) {
-    AddBatch(model, state, lanes[k], rotations, tangent, GuardStress(state, lanes[k], k, guard_stress));
   }
 }
 

@@ -71,9 +71,13 @@ Eigen::Matrix<double, 3, 2> Lane(const RotationLanes& r, int lane) noexcept {
   return m;
 }
 
+bool Lanes8Available() noexcept {
 #if FABRIC_LANES8
-bool Lanes8Available() noexcept { return kLanes8; }
+  return kLanes8;
+#else
+  return false;
 #endif
+}
 
 PolarLanes Polar(const ElementLanes& e, const CornerLanes& c) noexcept { return PolarOf(e, c); }
 
@@ -102,7 +106,7 @@ V4 Energies(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c,
 }
 
 V4 EnergiesAndStress(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c,
-                     const Eigen::Matrix3d& elasticity, double* stress) noexcept {
+                     const Elasticity& elasticity, double* stress) noexcept {
   StressLanes s;
   const V4 energy = EnergiesAndStressOf(e, r, c, elasticity, s);
   StoreStress(s, stress);
@@ -128,6 +132,37 @@ Eigen::Matrix3d GeometricOfLane(const ForceLanes& f, int lane) noexcept {
   m << f.g00[lane], f.g01[lane], f.g02[lane], f.g01[lane], f.g11[lane], f.g12[lane], f.g02[lane], f.g12[lane],
       f.g22[lane];
   return m;
+}
+
+void PolarPair(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes (&out)[2]) noexcept {
+  if constexpr (kBuiltLanes8) {
+    if (Lanes8Available()) return PolarPair8(e, c, out);
+  }
+  for (int m = 0; m < 2; ++m) out[m] = PolarOf(e[m], c[m]);
+}
+
+void ForcesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                const Elasticity& elasticity, bool geometric, ForceLanes (&out)[2]) noexcept {
+  if constexpr (kBuiltLanes8) {
+    if (Lanes8Available()) return ForcesPair8(e, r, c, elasticity, geometric, out);
+  }
+  for (int m = 0; m < 2; ++m) ForcesOf(e[m], r[m], c[m], elasticity, geometric, out[m]);
+}
+
+void EnergiesAndStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                           const Elasticity& elasticity, V4 (&out)[2], double* const (&stress)[2]) noexcept {
+  if constexpr (kBuiltLanes8) {
+    if (Lanes8Available()) return EnergiesAndStressPair8(e, r, c, elasticity, out, stress);
+  }
+  for (int m = 0; m < 2; ++m) out[m] = EnergiesAndStress(e[m], r[m], c[m], elasticity, stress[m]);
+}
+
+void ForcesFromStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const double* const (&stress)[2],
+                          bool geometric, ForceLanes (&out)[2]) noexcept {
+  if constexpr (kBuiltLanes8) {
+    if (Lanes8Available()) return ForcesFromStressPair8(e, r, stress, geometric, out);
+  }
+  for (int m = 0; m < 2; ++m) ForcesFromStress(e[m], r[m], stress[m], geometric, out[m]);
 }
 
 }  // namespace fabric::sim::internal

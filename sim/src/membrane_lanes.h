@@ -81,7 +81,7 @@ FABRIC_INLINE StressLanes LoadStress(const double* in) noexcept { return {Load(i
 
 // Energies, with the lanes' stress into `stress` (kStressDoubles)
 V4 EnergiesAndStress(const ElementLanes& e, const RotationLanes& r, const CornerLanes& c,
-                     const Eigen::Matrix3d& elasticity, double* stress) noexcept;
+                     const Elasticity& elasticity, double* stress) noexcept;
 
 // The force on each corner and the geometric stiffness's scalars A g_a' σ⁺ g_b (zero unless
 // `geometric`), lane by lane
@@ -93,6 +93,18 @@ Eigen::Matrix3d GeometricOfLane(const ForceLanes& f, int lane) noexcept;
 // at the positions and rotations it had
 void ForcesFromStress(const ElementLanes& e, const RotationLanes& r, const double* stress, bool geometric,
                       ForceLanes& out) noexcept;
+
+// The kernels on two batches at once, as the step's loops take them: in AVX-512's eight lanes
+// where the target and the processor have it (membrane_lanes8.h), else the four-lane kernels
+// on each batch; the same bits either way
+void PolarPair(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes (&out)[2]) noexcept;
+void ForcesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                const Elasticity& elasticity, bool geometric, ForceLanes (&out)[2]) noexcept;
+// stress[m]: batch m's stress (kStressDoubles), as EnergiesAndStress keeps it
+void EnergiesAndStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+                           const Elasticity& elasticity, V4 (&out)[2], double* const (&stress)[2]) noexcept;
+void ForcesFromStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const double* const (&stress)[2],
+                          bool geometric, ForceLanes (&out)[2]) noexcept;
 
 // A g_a' σ⁺ g_b from a co-rotated stress in Voigt form (σ11, σ22, σ12) in every lane
 void GeometricFromStress(const ElementLanes& e, V4 s11, V4 s22, V4 s12, ForceLanes& out) noexcept;

@@ -53,20 +53,20 @@ struct LaneOps<V8> {
   FABRIC_INLINE static V8 Min(V8 a, V8 b) noexcept { return _mm512_mask_min_pd(a, 0xFF, a, b); }
 };
 
-void PolarPair(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes (&out)[2]) noexcept {
+void PolarPair8(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes (&out)[2]) noexcept {
   const PolarLanesOf<V8> p = PolarOf(Join(e), Join(c));
   out[0] = {{Low(p.r.a), Low(p.r.b)}, Low(p.normal_norm), Low(p.l1_squared), Low(p.r_squared), Low(p.scale)};
   out[1] = {{High(p.r.a), High(p.r.b)}, High(p.normal_norm), High(p.l1_squared), High(p.r_squared), High(p.scale)};
 }
 
-void ForcesPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+void ForcesPair8(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
                 const Elasticity& elasticity, bool geometric, ForceLanes (&out)[2]) noexcept {
   ForceLanesOf<V8> f;
   ForcesOf(Join(e), Join(r), Join(c), elasticity, geometric, f);
   Split(f, out);
 }
 
-void EnergiesAndStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
+void EnergiesAndStressPair8(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const CornerLanes (&c)[2],
                            const Elasticity& elasticity, V4 (&out)[2], double* const (&stress)[2]) noexcept {
   StressLanesOf<V8> s;
   const V8 energy = EnergiesAndStressOf(Join(e), Join(r), Join(c), elasticity, s);
@@ -75,7 +75,7 @@ void EnergiesAndStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[
   StoreStress({High(s.s11), High(s.s22), High(s.s12)}, stress[1]);
 }
 
-void ForcesFromStressPair(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const double* const (&stress)[2],
+void ForcesFromStressPair8(const ElementLanes (&e)[2], const RotationLanes (&r)[2], const double* const (&stress)[2],
                           bool geometric, ForceLanes (&out)[2]) noexcept {
   const StressLanes s0 = LoadStress(stress[0]), s1 = LoadStress(stress[1]);
   const StressLanesOf<V8> s{Join(s0.s11, s1.s11), Join(s0.s22, s1.s22), Join(s0.s12, s1.s12)};

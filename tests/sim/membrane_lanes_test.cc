@@ -64,7 +64,7 @@ TEST(MembraneLanes, ForcesFromTheKeptStressAreTheForcesFromThePositions) {
     const CornerLanes corners = RandomCorners(rng, round % 2 == 1);
     const RotationLanes r = Polar(e, corners).r;
     double stress[kStressDoubles];
-    ASSERT_TRUE(SameBits(EnergiesAndStress(e, r, corners, c, stress), Energies(e, r, corners, c)));
+    ASSERT_TRUE(SameBits(EnergiesAndStress(e, r, corners, ElasticityOf(c), stress), Energies(e, r, corners, c)));
     ForceLanes from_positions, from_stress;
     Forces(e, r, corners, c, true, from_positions);
     ForcesFromStress(e, r, stress, true, from_stress);
@@ -84,15 +84,15 @@ TEST(MembraneLanes8, TwoBatchesAtOnceGiveTheFourLaneResultsBitForBit) {
     const ElementLanes e[2] = {RandomElements(rng), RandomElements(rng)};
     const CornerLanes corners[2] = {RandomCorners(rng, false), RandomCorners(rng, round % 2 == 1)};
     PolarLanes p[2];
-    PolarPair(e, corners, p);
+    PolarPair8(e, corners, p);
     const RotationLanes r[2] = {p[0].r, p[1].r};
     ForceLanes f[2];
-    ForcesPair(e, r, corners, elasticity, true, f);
+    ForcesPair8(e, r, corners, elasticity, true, f);
     V4 energy[2];
     double stress[2][kStressDoubles];
-    EnergiesAndStressPair(e, r, corners, elasticity, energy, {stress[0], stress[1]});
+    EnergiesAndStressPair8(e, r, corners, elasticity, energy, {stress[0], stress[1]});
     ForceLanes from_stress[2];
-    ForcesFromStressPair(e, r, {stress[0], stress[1]}, true, from_stress);
+    ForcesFromStressPair8(e, r, {stress[0], stress[1]}, true, from_stress);
     for (int m = 0; m < 2; ++m) {
       const PolarLanes p4 = Polar(e[m], corners[m]);
       ASSERT_TRUE(SameBits(p4.r.a, p[m].r.a) && SameBits(p4.r.b, p[m].r.b)) << "round " << round << " batch " << m;
@@ -102,7 +102,7 @@ TEST(MembraneLanes8, TwoBatchesAtOnceGiveTheFourLaneResultsBitForBit) {
       Forces(e[m], r[m], corners[m], c, true, f4);
       ASSERT_TRUE(SameBits(f4, f[m])) << "round " << round;
       double stress4[kStressDoubles];
-      const V4 energy4 = EnergiesAndStress(e[m], r[m], corners[m], c, stress4);
+      const V4 energy4 = EnergiesAndStress(e[m], r[m], corners[m], elasticity, stress4);
       ASSERT_TRUE(SameBits(energy4, energy[m]) && SameBits(Energies(e[m], r[m], corners[m], c), energy4))
           << "round " << round;
       ASSERT_EQ(std::memcmp(stress4, stress[m], sizeof stress4), 0) << "round " << round;
