@@ -97,12 +97,14 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              std::to_string(times.energy_corrected), std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex),
              CsvNumber(Summarise(times.contacts).mean)});
     if (options.per_step) {
-      CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released"});
+      CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
+                              "solves", "start_residual_ratio", "plane"});
       for (size_t k = 0; k < times.step_us.size(); ++k) {
         steps_csv.Row({std::to_string(warmup + static_cast<long>(k) + 1),
                        CsvNumber((warmup + static_cast<double>(k) + 1) * model->dt), CsvNumber(times.step_us[k]),
                        CsvNumber(times.iterations[k]), CsvNumber(times.contacts[k]), CsvNumber(times.caught[k]),
-                       CsvNumber(times.released[k])});
+                       CsvNumber(times.released[k]), CsvNumber(times.solves[k]),
+                       CsvNumber(times.start_ratio[k]), CsvNumber(times.plane[k])});
       }
       report.Csv("scaling_steps_" + std::to_string(n) + ".csv", steps_csv);
     }

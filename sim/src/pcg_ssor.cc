@@ -464,14 +464,10 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   PrescribedChange(model, state, q);
   ApplyFilter(model, state, dv);
   // the warm start's extrapolation d = S dv_warm - S dv_last (BestInPlane)
-  const bool plane = model.solver.warm_start;
+  bool plane = model.solver.warm_start && state.start_in_plane;
   Eigen::VectorXd& direction = state.pcg_r;
   Eigen::VectorXd& a_direction = state.pcg_c;
-  if (plane) {
-    direction = state.dv_before;
-    ApplyFilter(model, state, direction);
-    direction = dv - direction;
-  }
+  if (plane) Extrapolation(model, state, dv, direction);
   dv += q;
   // b = impulse - (A - M) v0, and r = S (b - A dv) into t (and Â d)
   if (plane) {
@@ -482,6 +478,14 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   // b' = S (b - A q), the residual of a zero guess, into p
   Eigen::VectorXd& b0 = state.pcg_s;
   ZeroGuessResidual(model, state, q, b0);
+  if (model.solver.warm_start && !plane && FurtherThanZero(model, state, t, b0)) {
+    // the extrapolation alone is worse than no guess (a contact changed the motion): the
+    // plane after all, with Â d a product of its own
+    Extrapolation(model, state, dv - q, direction);
+    MultiplySystem(model, state, direction, a_direction);
+    ApplyFilter(model, state, a_direction);
+    plane = true;
+  }
   StartPlane c;
   if (plane && BestInPlane(model, state, dv, q, direction, a_direction, b0, t, c)) {
     MoveToPlane(model, state, c, dv, q, direction, a_direction, b0, t);
@@ -493,6 +497,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
 
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
+  stats.plane = plane;
   // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
   double delta = ParallelSum(state, nv, [&](int begin, int end) {
     V4 d = {};
@@ -507,6 +512,8 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
     stats.indefinite = true;
     return stats;
   }
+  stats.start_residual = std::sqrt(delta);
+  stats.solves = 1;
   const double stop = StopThreshold(model, delta0);
   int k = 0;
   double beta = 0.0;

@@ -44,6 +44,19 @@ bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& 
   return std::isfinite(plane.c1) && std::isfinite(plane.c2);
 }
 
+bool FurtherThanZero(const Model& model, const State& state, const std::vector<Packed3>& r,
+                     const Eigen::VectorXd& b0) noexcept {
+  const double excess = ParallelSum(state, model.num_vertices, [&](int begin, int end) {
+    V4 sum = {};
+    for (int i = begin; i < end; ++i) {
+      const V4 ri = Load(r[i]), bi = Load3(b0.data() + 3 * i);
+      sum += ri * ri - bi * bi;
+    }
+    return Sum(sum);
+  });
+  return excess > 0.0;
+}
+
 void MoveToPlane(const Model& model, const State& state, const StartPlane& c, Eigen::VectorXd& dv,
                  const Eigen::VectorXd& q, const Eigen::VectorXd& d, const Eigen::VectorXd& ad,
                  const Eigen::VectorXd& b0, std::vector<Packed3>& r) noexcept {

@@ -8,6 +8,7 @@
 
 #include "fabric/sim/model.h"
 #include "fabric/sim/state.h"
+#include "system.h"
 
 namespace fabric::sim::internal {
 
@@ -27,6 +28,19 @@ struct StartPlane {
 bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& dv, const Eigen::VectorXd& q,
                  const Eigen::VectorXd& d, const Eigen::VectorXd& ad, const Eigen::VectorXd& b0,
                  const std::vector<Packed3>& r, StartPlane& plane) noexcept;
+
+// d = guess - S dv_last, from the guess S dv_warm (without the prescribed part q)
+template <typename Guess>
+void Extrapolation(const Model& model, const State& state, const Guess& guess, Eigen::VectorXd& d) noexcept {
+  d = state.dv_before;
+  ApplyFilter(model, state, d);
+  d = guess - d;
+}
+
+// True when the warm start's residual r (packed) is longer than the zero guess's, b0: the
+// extrapolation alone is then worse than no guess at all
+bool FurtherThanZero(const Model& model, const State& state, const std::vector<Packed3>& r,
+                     const Eigen::VectorXd& b0) noexcept;
 
 // dv = q + c1 y1 + c2 d and its residual r = b' - c1 Â y1 - c2 Â d = (1 - c1) b' + c1 r + (c1 - c2) Â d
 void MoveToPlane(const Model& model, const State& state, const StartPlane& c, Eigen::VectorXd& dv,

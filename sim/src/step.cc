@@ -38,6 +38,16 @@ bool AllFinite(const Eigen::VectorXd& v) noexcept { return (v.array() * 0.0).sum
 // no cloth gains 1000 m/s in one step: a solve that says so has failed
 constexpr double kMaxVelocityChange = 1e3;
 
+// The plane start (State::start_in_plane) costs the first pass over A's rows a third product,
+// Â d, about two thirds of an iteration at 32², and pays where the motion changed: after a
+// contact is caught or let go of, the extrapolation is poor for a few steps (in the figure-8
+// scene at 32², 13.4 iterations two steps after such an event with the plane, 16.3 without).
+// Elsewhere it saves 0.3 iterations a step, less than it costs. So it is taken after a step
+// that needed more than kPlaneAfter times the running mean of the iterations, a mean over
+// about kTypicalSteps steps (fabric-bench scaling --per-step: bench/README.md).
+constexpr double kPlaneAfter = 1.3;
+constexpr double kTypicalSteps = 16.0;
+
 // Contacts let go (and solves repeated) per step at most; a pull left after them is let go at
 // the end of the step, for the next one.
 constexpr int kReleasePasses = 3;
@@ -83,9 +93,11 @@ StepStatus Solve(const Model& model, State& state) noexcept {
     }
 #endif
   } else {
-    const int before = state.last_solve.iterations;
+    const SolveStats before = state.last_solve;
     state.last_solve = internal::SolvePcg(model, state);
-    state.last_solve.iterations += before;  // a second solve of the same step adds to the first
+    // a second solve of the same step adds to the first
+    state.last_solve.iterations += before.iterations;
+    state.last_solve.solves += before.solves;
     if (state.last_solve.indefinite) {
       status = StepStatus::kIndefinite;
     } else if (!state.last_solve.converged) {
@@ -305,6 +317,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   // solve A dv = b under the filter
   PredictVelocityChange(model, state, state.dv_before);
   state.dv.swap(state.dv_before);  // dv: the guess; dv_before: the last step's change
+  state.start_in_plane = state.last_solve.iterations > kPlaneAfter * state.typical_iterations;
   state.last_solve = SolveStats{};
   StepStatus status = Solve(model, state);
   bool reactions = false;
@@ -349,6 +362,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
     state.v += state.dv;
     state.x += h * state.v;
   }
+  state.typical_iterations += (state.last_solve.iterations - state.typical_iterations) / kTypicalSteps;
   state.time += h;
   ++state.steps;
   state.last_status = status;

@@ -147,6 +147,8 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
     stats.indefinite = true;
     return stats;
   }
+  stats.start_residual = std::sqrt(delta);
+  stats.solves = 1;
   const double stop = StopThreshold(model, delta0);
   int k = 0;
   while (delta > stop && k < max_iterations) {

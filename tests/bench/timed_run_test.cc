@@ -1,5 +1,6 @@
 // The step timer's per-step record of the fingertip's contact events (fabric-bench scaling
-// --per-step): what it counts as caught and released must add up to the contact set it saw.
+// --per-step): what it counts as caught and released must add up to the contact set it saw,
+// and the solver's own record (solves, start residual) must be that of a converging PCG.
 #include "timed_run.h"
 
 #include <gtest/gtest.h>
@@ -28,6 +29,35 @@ TEST(TimeSteps, CaughtMinusReleasedIsTheChangeOfTheContactSet) {
   }
   EXPECT_GT(caught, 0.0) << "the stroking fingertip catches vertices";
   EXPECT_GT(released, 0.0) << "and lets go of them behind it";
+}
+
+TEST(TimeSteps, EachStepSolvesAtLeastOnceFromAStartNoWorseThanTheZeroGuessAfterAQuietStep) {
+  ClothOptions o;
+  o.n = 16;
+  auto model = sim::Compile(PaperCloth(o));
+  ASSERT_TRUE(model.ok()) << model.error();
+  sim::State state = sim::MakeState(*model);
+  const StepTimes t = TimeSteps(*model, state, 100, 1200, nullptr);
+  ASSERT_EQ(t.solves.size(), 1200u);
+  ASSERT_EQ(t.start_ratio.size(), 1200u);
+  ASSERT_EQ(t.plane.size(), 1200u);
+  double planes = 0.0;
+  double quiet_ratio = 0.0;
+  int quiet = 0;
+  for (size_t k = 0; k < t.solves.size(); ++k) {
+    EXPECT_GE(t.solves[k], 1.0) << "step " << k;
+    EXPECT_GE(t.start_ratio[k], 0.0) << "step " << k;
+    planes += t.plane[k];
+    if (k > 0 && t.caught[k] + t.released[k] + t.caught[k - 1] + t.released[k - 1] == 0.0) {
+      quiet_ratio += t.start_ratio[k];
+      ++quiet;
+    }
+  }
+  ASSERT_GT(quiet, 100);
+  // away from the contact events the extrapolation is far better than no guess at all
+  EXPECT_LT(quiet_ratio / quiet, 0.2);
+  EXPECT_GT(planes, 0.0);
+  EXPECT_LT(planes, 600.0) << "the plane is for the steps after a hard one";
 }
 
 }  // namespace

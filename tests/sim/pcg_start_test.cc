@@ -6,6 +6,7 @@
 // tolerance of 1e-12).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "fabric/sim/contact.h"
@@ -46,6 +47,7 @@ TEST(PcgStart, IsNeverFurtherFromTheSolutionThanTheWarmStart) {
     if (!s.contact_vertices.empty()) ++contact_steps;
     if (k < 2) continue;  // the warm start needs two steps behind it
     State start = s, exact = s;
+    start.start_in_plane = true;  // Step takes the plane only after a hard step (below)
     start.dv = warm;
     start.v = v0;
     internal::SolvePcg(m, start, 0);  // the start alone
@@ -66,6 +68,35 @@ TEST(PcgStart, IsNeverFurtherFromTheSolutionThanTheWarmStart) {
               contact_steps, closer);
   ASSERT_GT(contact_steps, 80) << "the fingertip must be in contact for most steps";
   EXPECT_GT(closer, 0);
+}
+
+TEST(PcgStart, ThePlaneIsTakenAfterAStepHarderThanTheOnesBefore) {
+  // the plane costs a product with A over all rows: Step takes it after a step that needed
+  // clearly more iterations than the running mean, where the motion changed
+  const Model m = testing::CompileOrDie(StrokeWithTolerance(1e-3));
+  State s = MakeState(m);
+  int taken = 0, skipped = 0;
+  double before_taken = 0.0, before_skipped = 0.0;
+  for (int k = 0; k < 160; ++k) {
+    SetFingersFromPaths(m, s);
+    const int before = s.last_solve.iterations;
+    const double typical = s.typical_iterations;
+    ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
+    if (k < 20) continue;  // the running mean settles first
+    if (s.start_in_plane) {
+      ++taken;
+      before_taken += before;
+      EXPECT_GT(before, typical) << "step " << k;
+    } else {
+      ++skipped;
+      before_skipped += before;
+    }
+  }
+  std::printf("plane taken in %d of %d steps, after %.1f iterations on average (skipped after %.1f)\n", taken,
+              taken + skipped, before_taken / std::max(taken, 1), before_skipped / std::max(skipped, 1));
+  ASSERT_GT(taken, 0);
+  EXPECT_LT(taken, skipped);
+  EXPECT_GT(before_taken / taken, before_skipped / skipped);
 }
 
 TEST(PcgStart, WithoutTheWarmStartTheGuessIsTakenAsItIs) {

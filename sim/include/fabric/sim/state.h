@@ -74,6 +74,9 @@ struct SolveStats {
   int iterations = 0;
   double initial_residual = 0.0;  // sqrt(b' P b), the reference of the relative tolerance
   double final_residual = 0.0;    // sqrt(r' P r)
+  double start_residual = 0.0;    // sqrt(r' P r) at the warm start, before the first iteration
+  int solves = 0;                 // PCG solves of the step (a released contact solves again)
+  bool plane = false;             // the start was the plane's (State::start_in_plane; last solve)
   bool converged = false;
   bool indefinite = false;  // a negative curvature (or NaN) showed A is not positive definite
 };
@@ -137,6 +140,13 @@ struct State {
   Eigen::VectorXd friction;            // kinetic friction on the cloth this step, N  (3 nv)
 
   SolveStats last_solve;
+  // Whether this step's SSOR PCG starts from the best point of the plane of the last step's
+  // change and the warm start (sim/src/pcg_start.h) or from the warm start itself (unless its
+  // residual is longer than a zero guess's). Step sets it before the solve: the plane only
+  // after a step that took clearly more iterations than typical_iterations, a running mean of
+  // the steps before.
+  bool start_in_plane = false;
+  double typical_iterations = 0.0;
   StepStatus last_status = StepStatus::kOk;
   long rejected_steps = 0;  // indefinite or non-finite solves, state left unchanged
 
