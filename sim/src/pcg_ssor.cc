@@ -478,9 +478,9 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   // b' = S (b - A q), the residual of a zero guess, into p
   Eigen::VectorXd& b0 = state.pcg_s;
   ZeroGuessResidual(model, state, q, b0);
-  if (model.solver.warm_start && !plane && FurtherThanZero(model, state, t, b0)) {
-    // the extrapolation alone is worse than no guess (a contact changed the motion): the
-    // plane after all, with Â d a product of its own
+  if (model.solver.warm_start && !plane && PoorStart(model, state, t, b0)) {
+    // the extrapolation missed much of the change (a contact changed the motion, a stiff cloth
+    // turned): the plane after all, with Â d a product of its own
     Extrapolation(model, state, dv - q, direction);
     MultiplySystem(model, state, direction, a_direction);
     ApplyFilter(model, state, a_direction);

@@ -12,6 +12,13 @@ namespace {
 // are (nearly) parallel, and the plane is no plane
 constexpr double kPlaneConditioning = 1e-10;
 
+// A start whose residual is longer than this fraction of the zero guess's is poor (PoorStart).
+// Measured on the stability matrix of fabric-bench stability (91 cells) and the figure-8 scene
+// at 32²: with 1 (only a start worse than none), the stiff cells' steps at the iteration cap
+// rose from 77 (the plane in every step) to 144; with 0.1, 86, and the figure-8 scene takes the
+// plane in 23 % of its steps (17 % with 1), at the same step time.
+constexpr double kPoorStart = 0.1;
+
 }  // namespace
 
 bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& dv, const Eigen::VectorXd& q,
@@ -44,13 +51,14 @@ bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& 
   return std::isfinite(plane.c1) && std::isfinite(plane.c2);
 }
 
-bool FurtherThanZero(const Model& model, const State& state, const std::vector<Packed3>& r,
-                     const Eigen::VectorXd& b0) noexcept {
+bool PoorStart(const Model& model, const State& state, const std::vector<Packed3>& r,
+               const Eigen::VectorXd& b0) noexcept {
+  constexpr double kPoor2 = kPoorStart * kPoorStart;
   const double excess = ParallelSum(state, model.num_vertices, [&](int begin, int end) {
     V4 sum = {};
     for (int i = begin; i < end; ++i) {
       const V4 ri = Load(r[i]), bi = Load3(b0.data() + 3 * i);
-      sum += ri * ri - bi * bi;
+      sum += ri * ri - kPoor2 * (bi * bi);
     }
     return Sum(sum);
   });

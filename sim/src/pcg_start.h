@@ -37,10 +37,10 @@ void Extrapolation(const Model& model, const State& state, const Guess& guess, E
   d = guess - d;
 }
 
-// True when the warm start's residual r (packed) is longer than the zero guess's, b0: the
-// extrapolation alone is then worse than no guess at all
-bool FurtherThanZero(const Model& model, const State& state, const std::vector<Packed3>& r,
-                     const Eigen::VectorXd& b0) noexcept;
+// True when the warm start's residual r (packed) is longer than a tenth of the zero guess's,
+// b0 (unpreconditioned): the extrapolation then missed much of this step's change
+bool PoorStart(const Model& model, const State& state, const std::vector<Packed3>& r,
+               const Eigen::VectorXd& b0) noexcept;
 
 // dv = q + c1 y1 + c2 d and its residual r = b' - c1 Â y1 - c2 Â d = (1 - c1) b' + c1 r + (c1 - c2) Â d
 void MoveToPlane(const Model& model, const State& state, const StartPlane& c, Eigen::VectorXd& dv,

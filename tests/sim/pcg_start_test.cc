@@ -99,6 +99,29 @@ TEST(PcgStart, ThePlaneIsTakenAfterAStepHarderThanTheOnesBefore) {
   EXPECT_GT(before_taken / taken, before_skipped / skipped);
 }
 
+TEST(PcgStart, APoorGuessTakesThePlaneEvenAfterAnEasyStep) {
+  // start_in_plane off: the extrapolation as it is, unless its residual is longer than a tenth
+  // of the zero guess's (pcg_start.cc, PoorStart)
+  const Model m = testing::CompileOrDie(StrokeWithTolerance(1e-3));
+  State s = MakeState(m);
+  Eigen::VectorXd v0;
+  for (int k = 0; k < 60; ++k) {
+    SetFingersFromPaths(m, s);
+    v0 = s.v;
+    ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
+  }
+  ASSERT_GT(s.dv.norm(), 0.0);
+  // the last step's system replayed on copies of the state after it (b is made from v0)
+  State good = s, poor = s;
+  good.v = poor.v = v0;
+  good.start_in_plane = poor.start_in_plane = false;
+  // the step's own solution as the guess: its residual is the solve's, far below a tenth
+  EXPECT_FALSE(internal::SolvePcg(m, good, 0).plane);
+  // the solution thirty times over
+  poor.dv = 30.0 * s.dv;
+  EXPECT_TRUE(internal::SolvePcg(m, poor, 0).plane);
+}
+
 TEST(PcgStart, WithoutTheWarmStartTheGuessIsTakenAsItIs) {
   // solver.warm_start off: no projection either, the PCG starts from S dv + q for whatever dv
   // the caller left (here half the last change, which the plane would move)
