@@ -44,7 +44,8 @@ constexpr double kMaxVelocityChange = 1e3;
 // scene at 32², 13.4 iterations two steps after such an event with the plane, 16.3 without).
 // Elsewhere it saves 0.3 iterations a step, less than it costs. So it is taken after a step
 // that needed more than kPlaneAfter times the running mean of the iterations, a mean over
-// about kTypicalSteps steps (fabric-bench scaling --per-step: bench/README.md).
+// about kTypicalSteps steps (fabric-bench scaling --per-step: bench/README.md), and where the
+// extrapolation turns out poor (PoorStart in sim/src/pcg_start.cc).
 constexpr double kPlaneAfter = 1.3;
 constexpr double kTypicalSteps = 16.0;
 

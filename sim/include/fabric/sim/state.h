@@ -141,10 +141,10 @@ struct State {
 
   SolveStats last_solve;
   // Whether this step's SSOR PCG starts from the best point of the plane of the last step's
-  // change and the warm start (sim/src/pcg_start.h) or from the warm start itself (unless its
-  // residual is longer than a tenth of a zero guess's). Step sets it before the solve: the plane only
-  // after a step that took clearly more iterations than typical_iterations, a running mean of
-  // the steps before.
+  // change and the warm start (sim/src/pcg_start.h) or from the warm start itself (unless that
+  // is poor: a residual longer than a tenth of a zero guess's). Step sets it before the solve:
+  // the plane only after a step that took clearly more iterations than typical_iterations, a
+  // running mean of the steps before.
   bool start_in_plane = false;
   double typical_iterations = 0.0;
   StepStatus last_status = StepStatus::kOk;
