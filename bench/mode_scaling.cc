@@ -48,9 +48,10 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
-                 "energy_corrected", "replay_mismatches", "heap_bytes_per_vertex", "contact_vertices_mean"});
+                 "energy_corrected", "heap_bytes_per_vertex", "contact_vertices_mean"});
   std::vector<std::string> cats;
-  Series update = NamedSeries("update (forces, rotations, assembly)"), pcg = NamedSeries("PCG"), rest = NamedSeries("rest");
+  Series update = NamedSeries("update (contacts, forces, rotations, assembly)"), pcg = NamedSeries("PCG (preconditioner and solve)"),
+         rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
   std::string table =
       "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) | steps at the "
@@ -94,7 +95,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(st.mean), CsvNumber(st.max), std::to_string(ss.samples), CsvNumber(ss.median),
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
-             std::to_string(times.energy_corrected), std::to_string(split.replay_mismatches), CsvNumber(bytes_per_vertex),
+             std::to_string(times.energy_corrected), CsvNumber(bytes_per_vertex),
              CsvNumber(Summarise(times.contacts).mean)});
     if (options.per_step) {
       CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
@@ -159,8 +160,10 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               "along the warp; steps timed from t = " + Fixed(warmup * 1e-3, 1) + " s (in contact), dt 1 ms, "
               "PCG tolerance " + CsvNumber(options.tolerance) + ", at most 100 iterations, warm start. Threads: " + std::to_string(options.threads) +
               " (preconditioner: " + PreconditionerName() + ")." +
-              " Each step is timed alone (steady_clock); the split comes from a second pass that times "
-              "ComputeForces and a replay of the step's PCG solve on copies of the state. Heap per vertex: the "
+              " Each step is timed alone (steady_clock); the split comes from a second pass in which the step "
+              "reads the clock at the end of its phases (sim::StepPhases: update = the contacts and "
+              "ComputeForces, PCG = the preconditioner and the solves, rest = the rest, the energy guard "
+              "included). Heap per vertex: the "
               "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "
               "(the paper's model: 607 floats per vertex).\n\n" + table +
               "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n\n");

@@ -95,9 +95,10 @@ int RunTrimming(const BenchOptions& options, const std::string& command) {
   report.Text("The figure-8 cloth (pinned x-, y-, gravity, dt 1 ms, PCG tolerance " + CsvNumber(options.tolerance) +
               ") compiled with and without bending, viscosity and the fingertip; components as the Model reports "
               "them. A term changes the dynamics too, so the PCG iteration count changes with it: the time per "
-              "PCG iteration (mean PCG time / mean iterations, from the instrumented pass) and the update (forces, "
-              "rotations, assembly) separate the cost of a term from its effect on convergence. Update, PCG and rest "
-              "are medians of a second pass timed as in the scaling mode.\n\n" + table + "\n![trimming](perf/trimming.svg)\n\n");
+              "PCG iteration (mean PCG time / mean iterations, from the instrumented pass; the PCG phase includes "
+              "the preconditioner's build) and the update (contacts, forces, rotations, assembly) separate the cost "
+              "of a term from its effect on convergence. Update, PCG and rest are medians of a second pass timed as "
+              "in the scaling mode (sim::StepPhases).\n\n" + table + "\n![trimming](perf/trimming.svg)\n\n");
   return report.Finish() ? 0 : 1;
 }
 

@@ -6,7 +6,6 @@
 #include "fabric/sim/contact.h"
 #include "fabric/sim/forces.h"
 #include "fabric/sim/step.h"
-#include "system.h"  // sim's private PCG entry point, to replay the solve of a step
 
 namespace fabric::bench {
 namespace {
@@ -66,38 +65,22 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
 SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, long steps,
                      const std::function<void(long)>& progress) {
   SplitTimes t;
-  sim::State scratch = state;  // allocated once; later assignments reuse its buffers
-  Eigen::VectorXd warm(state.dv.size()), v0(state.v.size());
+  state.time_phases = true;
   for (long k = 0; k < warmup + steps; ++k) {
     sim::SetFingersFromPaths(model, state);
-    // update, on a copy so the step itself starts from an untouched state
-    scratch = state;
-    const auto u0 = Clock::now();
-    sim::ComputeForces(model, scratch, sim::RotationUpdate::kRecompute);
-    const auto u1 = Clock::now();
-    // the step
-    sim::PredictVelocityChange(model, state, warm);
-    v0 = state.v;
     const auto s0 = Clock::now();
     const sim::StepStatus status = sim::Step(model, state);
     const auto s1 = Clock::now();
-    if (k < warmup || sim::Rejected(status) || model.solver.linear_solver != sim::LinearSolverType::kPcg) continue;
-    // the step's solve, replayed from its warm start (b is made from v0 and state.impulse)
-    scratch = state;
-    scratch.dv = warm;
-    scratch.v = v0;
-    const auto p0 = Clock::now();
-    const sim::SolveStats replay = sim::internal::SolvePcg(model, scratch);
-    const auto p1 = Clock::now();
-    if (replay.iterations != state.last_solve.iterations) ++t.replay_mismatches;
-    const double step = Micros(s0, s1), update = Micros(u0, u1), pcg = Micros(p0, p1);
-    t.step_us.push_back(step);
-    t.update_us.push_back(update);
-    t.pcg_us.push_back(pcg);
-    t.rest_us.push_back(std::max(0.0, step - update - pcg));
+    if (k < warmup || sim::Rejected(status)) continue;
+    const sim::StepPhases& p = state.phases;
+    t.step_us.push_back(Micros(s0, s1));
+    t.update_us.push_back(p.update_us);
+    t.pcg_us.push_back(p.pcg_us);
+    t.rest_us.push_back(p.rest_us);
     t.iterations.push_back(state.last_solve.iterations);
     if (progress && (k & 15) == 0) progress(k + 1);
   }
+  state.time_phases = false;
   return t;
 }
 

@@ -25,18 +25,12 @@ struct StepTimes {
 StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, long steps,
                     const std::function<void(long)>& progress);
 
-// The parts of a step, measured from outside the solver on copies of the state:
-//   update: ComputeForces(kRecompute) (rotations, forces, membrane block assembly) on a copy of
-//           the state before the step;
-//   pcg:    the step's own PCG solve replayed on a copy of the state after the step, from the
-//           same warm start (same system, same filter, same preconditioner: the same
-//           iterations, checked);
-//   rest:   step - update - pcg (contacts, right-hand side, block Jacobi, reactions, update).
-// The copies are made outside the timed regions.
+// The parts of a step (sim::StepPhases: update, PCG, rest), from the clock the step reads at
+// its phases' ends when State::time_phases is set, in a pass of its own (so that the timed pass
+// of TimeSteps reads no more clocks than its own two a step).
 struct SplitTimes {
   std::vector<double> step_us, update_us, pcg_us, rest_us;
   std::vector<double> iterations;  // PCG iterations of each measured step
-  long replay_mismatches = 0;  // replays whose iteration count differed from the step's
 };
 SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, long steps,
                      const std::function<void(long)>& progress);

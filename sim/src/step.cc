@@ -1,6 +1,7 @@
 #include "fabric/sim/step.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -270,9 +271,40 @@ StepStatus GuardEnergy(const Model& model, State& state, double e0, double e0_sc
   return StepStatus::kEnergyGrowth;
 }
 
+// The clock of State::time_phases: read only when the caller asked for the phases
+class PhaseClock {
+ public:
+  explicit PhaseClock(bool on) noexcept : on_(on), start_(Now()) {}
+  std::chrono::steady_clock::time_point Now() const noexcept {
+    return on_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  }
+  // marks the end of the update phase
+  void UpdateDone() noexcept { update_end_ = Now(); }
+  // the solver's call, its time added to the PCG phase
+  StepStatus Solve(const Model& model, State& state) noexcept {
+    const auto begin = Now();
+    const StepStatus status = ::fabric::sim::Solve(model, state);
+    pcg_ += Now() - begin;
+    return status;
+  }
+  // writes the phases (the step ends)
+  void Finish(State& state) const noexcept {
+    if (!on_) return;
+    using Micros = std::chrono::duration<double, std::micro>;
+    const double update = Micros(update_end_ - start_).count(), pcg = Micros(pcg_).count();
+    state.phases = StepPhases{update, pcg, Micros(Now() - update_end_).count() - pcg};
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point start_, update_end_;
+  std::chrono::steady_clock::duration pcg_{};
+};
+
 }  // namespace
 
 StepStatus Step(const Model& model, State& state) noexcept {
+  PhaseClock clock(state.time_phases);
   const double h = model.dt;
   const Components& c = model.components;
   const bool guard = model.solver.energy_guard;
@@ -299,6 +331,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
       elastic0 = internal::MembraneEnergyWith(model, state.rotation, state.x) + internal::BendingEnergy(model, state.x);
     }
   }
+  clock.UpdateDone();
   double e0 = 0.0, e0_scale = 0.0;
   if (guard) {
     const double gravitational = internal::GravitationalEnergy(model, state.x);
@@ -320,7 +353,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   state.dv.swap(state.dv_before);  // dv: the guess; dv_before: the last step's change
   state.start_in_plane = state.last_solve.iterations > kPlaneAfter * state.typical_iterations;
   state.last_solve = SolveStats{};
-  StepStatus status = Solve(model, state);
+  StepStatus status = clock.Solve(model, state);
   bool reactions = false;
   // a contact can only push: one that drags the cloth is let go and the step solved again
   if (c.fingers && model.solver.release_pulling_contacts) {
@@ -328,7 +361,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
       Reactions(model, state);
       reactions = true;
       if (internal::ReleasePullingContacts(model, state) == 0) break;
-      status = Solve(model, state);
+      status = clock.Solve(model, state);
       reactions = false;
     }
   }
@@ -341,6 +374,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
     state.reaction.setZero();
     state.last_status = status;
     ++state.rejected_steps;
+    clock.Finish(state);
     return status;
   }
 
@@ -367,6 +401,7 @@ StepStatus Step(const Model& model, State& state) noexcept {
   state.time += h;
   ++state.steps;
   state.last_status = status;
+  clock.Finish(state);
   return status;
 }
 

@@ -1,9 +1,8 @@
 // The SSOR PCG starts from the point of the plane span{S dv_last, S dv_warm - S dv_last} that is
 // closest to the solution in the energy norm (pcg_ssor.cc, BestInPlane): never further than the
 // warm start itself, which lies in that plane, and closer where the fingertip's contacts change
-// the motion. Each step's own system is replayed on copies of the state after it (as
-// fabric-bench's split does), with the start alone (no iteration) and the exact solution (a
-// tolerance of 1e-12).
+// the motion. Each step's own system is replayed on copies of the state after it, with the
+// start alone (no iteration) and the exact solution (a tolerance of 1e-12).
 #include <gtest/gtest.h>
 
 #include <algorithm>

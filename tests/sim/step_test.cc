@@ -1,5 +1,6 @@
 #include "fabric/sim/step.h"
 
+#include <chrono>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -19,6 +20,29 @@ TEST(Step, PinnedVerticesStayWhereTheyArePinned) {
   for (int i : m.pinned) EXPECT_EQ(s.x.segment<3>(3 * i), m.rest_positions[i]);
   // the free edge has fallen
   EXPECT_LT(s.x[3 * 0 + 2], -0.01);
+}
+
+TEST(Step, TimesItsPhasesOnlyWhenAskedAndWithinTheStep) {
+  auto spec = testing::GridScene(0.1, 0.1, 12, 12, testing::ClothMaterial());
+  PinGridEdges(spec, {GridEdge::kYPlus});
+  const Model m = testing::CompileOrDie(spec);
+  State quiet = MakeState(m), timed = MakeState(m);
+  timed.time_phases = true;
+  for (int k = 0; k < 50; ++k) {
+    ASSERT_EQ(Step(m, quiet), StepStatus::kOk);
+    const auto before = std::chrono::steady_clock::now();
+    ASSERT_EQ(Step(m, timed), StepStatus::kOk);
+    const double outside = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - before).count();
+    const StepPhases& p = timed.phases;
+    EXPECT_GT(p.update_us, 0.0) << "step " << k;
+    EXPECT_GT(p.pcg_us, 0.0) << "step " << k;
+    EXPECT_GE(p.rest_us, 0.0) << "step " << k;
+    // the phases lie within the step as the caller's clock saw it
+    EXPECT_LE(p.update_us + p.pcg_us + p.rest_us, outside) << "step " << k;
+  }
+  EXPECT_EQ(quiet.phases.update_us + quiet.phases.pcg_us + quiet.phases.rest_us, 0.0);
+  // reading the clock changes nothing of the step
+  EXPECT_EQ(quiet.x, timed.x);
 }
 
 TEST(Step, SameSceneTwiceGivesBitIdenticalResults) {

@@ -93,6 +93,16 @@ struct EnergyGuardStats {
   double unresolved = 0.0;   // J: growth that even full damping could not remove (summed)
 };
 
+// The wall time of one step's phases (State::time_phases; for benchmarks, µs):
+//   update: the contacts found and the forces, rotations and stiffness blocks at the step's start;
+//   pcg:    the linear solves (the preconditioner and the PCG, or CHOLMOD), a second solve for a
+//           contact let go of included;
+//   rest:   the rest (the right-hand side's parts, the filter, the reactions, the energy guard
+//           and any rescue solve of its, the contacts' end, the new positions and velocities).
+struct StepPhases {
+  double update_us = 0.0, pcg_us = 0.0, rest_us = 0.0;
+};
+
 struct State {
   double time = 0.0;  // s
   long steps = 0;
@@ -140,6 +150,9 @@ struct State {
   Eigen::VectorXd friction;            // kinetic friction on the cloth this step, N  (3 nv)
 
   SolveStats last_solve;
+  // When set, Step reads the clock at its phases' ends (a few reads a step) into phases
+  bool time_phases = false;
+  StepPhases phases;
   // Whether this step's SSOR PCG starts from the best point of the plane of the last step's
   // change and the warm start (sim/src/pcg_start.h) or from the warm start itself (unless that
   // is poor: a residual longer than a tenth of a zero guess's). Step sets it before the solve:
