@@ -464,10 +464,14 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   PrescribedChange(model, state, q);
   ApplyFilter(model, state, dv);
   // the warm start's extrapolation d = S dv_warm - S dv_last (BestInPlane)
-  bool plane = model.solver.warm_start && state.start_in_plane;
+  const bool plane = model.solver.warm_start && state.start_in_plane;
   Eigen::VectorXd& direction = state.pcg_r;
   Eigen::VectorXd& a_direction = state.pcg_c;
-  if (plane) Extrapolation(model, state, dv, direction);
+  if (plane) {
+    direction = state.dv_before;
+    ApplyFilter(model, state, direction);
+    direction = dv - direction;
+  }
   dv += q;
   // b = impulse - (A - M) v0, and r = S (b - A dv) into t (and Â d)
   if (plane) {
@@ -478,14 +482,9 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   // b' = S (b - A q), the residual of a zero guess, into p
   Eigen::VectorXd& b0 = state.pcg_s;
   ZeroGuessResidual(model, state, q, b0);
-  if (model.solver.warm_start && !plane && PoorStart(model, state, t, b0)) {
-    // the extrapolation missed much of the change (a contact changed the motion, a stiff cloth
-    // turned): the plane after all, with Â d a product of its own
-    Extrapolation(model, state, dv - q, direction);
-    MultiplySystem(model, state, direction, a_direction);
-    ApplyFilter(model, state, a_direction);
-    plane = true;
-  }
+  // whether the extrapolation missed much of the change (a contact changed the motion, a
+  // stiff cloth turned): then the next step starts from the plane (Step)
+  const bool poor = model.solver.warm_start && PoorStart(model, state, t, b0);
   StartPlane c;
   if (plane && BestInPlane(model, state, dv, q, direction, a_direction, b0, t, c)) {
     MoveToPlane(model, state, c, dv, q, direction, a_direction, b0, t);
@@ -498,6 +497,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   SolveStats stats;
   stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
   stats.plane = plane;
+  stats.poor_start = poor;
   // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
   double delta = ParallelSum(state, nv, [&](int begin, int end) {
     V4 d = {};

@@ -12,11 +12,11 @@ namespace {
 // are (nearly) parallel, and the plane is no plane
 constexpr double kPlaneConditioning = 1e-10;
 
-// A start whose residual is longer than this fraction of the zero guess's is poor (PoorStart).
-// Measured on the stability matrix of fabric-bench stability (91 cells) and the figure-8 scene
-// at 32²: with 1 (only a start worse than none), the stiff cells' steps at the iteration cap
-// rose from 77 (the plane in every step) to 144; with 0.1, 86, and the figure-8 scene takes the
-// plane in 23 % of its steps (17 % with 1), at the same step time.
+// A start whose residual is longer than this fraction of the zero guess's is poor (PoorStart),
+// and the next step starts from the plane. Measured on the stability matrix of fabric-bench
+// stability (91 cells): with the plane only after hard steps the stiff cells' steps at the
+// iteration cap rose from 77 (the plane in every step) to 144; with the plane after a poor start
+// too, 86 (and the figure-8 scene at 32² takes the plane in 21 % of its steps).
 constexpr double kPoorStart = 0.1;
 
 }  // namespace

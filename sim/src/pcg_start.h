@@ -8,7 +8,6 @@
 
 #include "fabric/sim/model.h"
 #include "fabric/sim/state.h"
-#include "system.h"
 
 namespace fabric::sim::internal {
 
@@ -29,16 +28,9 @@ bool BestInPlane(const Model& model, const State& state, const Eigen::VectorXd& 
                  const Eigen::VectorXd& d, const Eigen::VectorXd& ad, const Eigen::VectorXd& b0,
                  const std::vector<Packed3>& r, StartPlane& plane) noexcept;
 
-// d = guess - S dv_last, from the guess S dv_warm (without the prescribed part q)
-template <typename Guess>
-void Extrapolation(const Model& model, const State& state, const Guess& guess, Eigen::VectorXd& d) noexcept {
-  d = state.dv_before;
-  ApplyFilter(model, state, d);
-  d = guess - d;
-}
-
 // True when the warm start's residual r (packed) is longer than a tenth of the zero guess's,
-// b0 (unpreconditioned): the extrapolation then missed much of this step's change
+// b0 (unpreconditioned): the extrapolation then missed much of this step's change, and the next
+// step starts from the plane (Step)
 bool PoorStart(const Model& model, const State& state, const std::vector<Packed3>& r,
                const Eigen::VectorXd& b0) noexcept;
 

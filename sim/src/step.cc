@@ -45,8 +45,9 @@ constexpr double kMaxVelocityChange = 1e3;
 // scene at 32², 13.4 iterations two steps after such an event with the plane, 16.3 without).
 // Elsewhere it saves 0.3 iterations a step, less than it costs. So it is taken after a step
 // that needed more than kPlaneAfter times the running mean of the iterations, a mean over
-// about kTypicalSteps steps (fabric-bench scaling --per-step: bench/README.md), and where the
-// extrapolation turns out poor (PoorStart in sim/src/pcg_start.cc).
+// about kTypicalSteps steps (fabric-bench scaling --per-step: bench/README.md), or whose
+// extrapolation was poor (PoorStart in sim/src/pcg_start.cc: the motion changed, and the next
+// steps' extrapolations carry that change).
 constexpr double kPlaneAfter = 1.3;
 constexpr double kTypicalSteps = 16.0;
 
@@ -100,6 +101,7 @@ StepStatus Solve(const Model& model, State& state) noexcept {
     // a second solve of the same step adds to the first
     state.last_solve.iterations += before.iterations;
     state.last_solve.solves += before.solves;
+    state.last_solve.poor_start = state.last_solve.poor_start || before.poor_start;
     if (state.last_solve.indefinite) {
       status = StepStatus::kIndefinite;
     } else if (!state.last_solve.converged) {
@@ -351,7 +353,8 @@ StepStatus Step(const Model& model, State& state) noexcept {
   // solve A dv = b under the filter
   PredictVelocityChange(model, state, state.dv_before);
   state.dv.swap(state.dv_before);  // dv: the guess; dv_before: the last step's change
-  state.start_in_plane = state.last_solve.iterations > kPlaneAfter * state.typical_iterations;
+  state.start_in_plane =
+      state.last_solve.iterations > kPlaneAfter * state.typical_iterations || state.last_solve.poor_start;
   state.last_solve = SolveStats{};
   StepStatus status = clock.Solve(model, state);
   bool reactions = false;

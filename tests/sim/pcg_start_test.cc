@@ -69,9 +69,10 @@ TEST(PcgStart, IsNeverFurtherFromTheSolutionThanTheWarmStart) {
   EXPECT_GT(closer, 0);
 }
 
-TEST(PcgStart, ThePlaneIsTakenAfterAStepHarderThanTheOnesBefore) {
+TEST(PcgStart, ThePlaneIsTakenAfterAHardStepOrAPoorStartOnly) {
   // the plane costs a product with A over all rows: Step takes it after a step that needed
-  // clearly more iterations than the running mean, where the motion changed
+  // clearly more iterations than the running mean, or whose warm start was poor (the motion
+  // changed)
   const Model m = testing::CompileOrDie(StrokeWithTolerance(1e-3));
   State s = MakeState(m);
   int taken = 0, skipped = 0;
@@ -79,13 +80,14 @@ TEST(PcgStart, ThePlaneIsTakenAfterAStepHarderThanTheOnesBefore) {
   for (int k = 0; k < 160; ++k) {
     SetFingersFromPaths(m, s);
     const int before = s.last_solve.iterations;
+    const bool poor = s.last_solve.poor_start;
     const double typical = s.typical_iterations;
     ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
     if (k < 20) continue;  // the running mean settles first
     if (s.start_in_plane) {
       ++taken;
       before_taken += before;
-      EXPECT_GT(before, typical) << "step " << k;
+      EXPECT_TRUE(before > typical || poor) << "step " << k;
     } else {
       ++skipped;
       before_skipped += before;
@@ -94,13 +96,13 @@ TEST(PcgStart, ThePlaneIsTakenAfterAStepHarderThanTheOnesBefore) {
   std::printf("plane taken in %d of %d steps, after %.1f iterations on average (skipped after %.1f)\n", taken,
               taken + skipped, before_taken / std::max(taken, 1), before_skipped / std::max(skipped, 1));
   ASSERT_GT(taken, 0);
-  EXPECT_LT(taken, skipped);
+  ASSERT_GT(skipped, 0) << "the extrapolation alone is taken too";
   EXPECT_GT(before_taken / taken, before_skipped / skipped);
 }
 
-TEST(PcgStart, APoorGuessTakesThePlaneEvenAfterAnEasyStep) {
-  // start_in_plane off: the extrapolation as it is, unless its residual is longer than a tenth
-  // of the zero guess's (pcg_start.cc, PoorStart)
+TEST(PcgStart, APoorGuessIsFlaggedAndTheNextStepStartsFromThePlane) {
+  // a warm start whose residual is longer than a tenth of the zero guess's is poor
+  // (pcg_start.cc, PoorStart); the step after one starts from the plane, even after an easy step
   const Model m = testing::CompileOrDie(StrokeWithTolerance(1e-3));
   State s = MakeState(m);
   Eigen::VectorXd v0;
@@ -115,10 +117,22 @@ TEST(PcgStart, APoorGuessTakesThePlaneEvenAfterAnEasyStep) {
   good.v = poor.v = v0;
   good.start_in_plane = poor.start_in_plane = false;
   // the step's own solution as the guess: its residual is the solve's, far below a tenth
-  EXPECT_FALSE(internal::SolvePcg(m, good, 0).plane);
+  const SolveStats from_good = internal::SolvePcg(m, good, 0);
+  EXPECT_FALSE(from_good.poor_start);
   // the solution thirty times over
   poor.dv = 30.0 * s.dv;
-  EXPECT_TRUE(internal::SolvePcg(m, poor, 0).plane);
+  const SolveStats from_poor = internal::SolvePcg(m, poor, 0);
+  EXPECT_TRUE(from_poor.poor_start);
+  EXPECT_FALSE(from_poor.plane) << "the flag is for the next step";
+  // the next step: the plane after a poor start, not after an easy, good one
+  for (const bool was_poor : {false, true}) {
+    State next = s;
+    next.last_solve.iterations = 0;  // an easy step
+    next.last_solve.poor_start = was_poor;
+    SetFingersFromPaths(m, next);
+    ASSERT_EQ(Step(m, next), StepStatus::kOk);
+    EXPECT_EQ(next.start_in_plane, was_poor);
+  }
 }
 
 TEST(PcgStart, WithoutTheWarmStartTheGuessIsTakenAsItIs) {

@@ -77,6 +77,8 @@ struct SolveStats {
   double start_residual = 0.0;    // sqrt(r' P r) at the warm start, before the first iteration
   int solves = 0;                 // PCG solves of the step (a released contact solves again)
   bool plane = false;             // the start was the plane's (State::start_in_plane; last solve)
+  // the warm start's residual was longer than a tenth of the zero guess's (sim/src/pcg_start.h)
+  bool poor_start = false;
   bool converged = false;
   bool indefinite = false;  // a negative curvature (or NaN) showed A is not positive definite
 };
@@ -154,10 +156,9 @@ struct State {
   bool time_phases = false;
   StepPhases phases;
   // Whether this step's SSOR PCG starts from the best point of the plane of the last step's
-  // change and the warm start (sim/src/pcg_start.h) or from the warm start itself (unless that
-  // is poor: a residual longer than a tenth of a zero guess's). Step sets it before the solve:
-  // the plane only after a step that took clearly more iterations than typical_iterations, a
-  // running mean of the steps before.
+  // change and the warm start (sim/src/pcg_start.h) or from the warm start itself. Step sets it
+  // before the solve: the plane only after a step that took clearly more iterations than
+  // typical_iterations, a running mean of the steps before, or whose warm start was poor.
   bool start_in_plane = false;
   double typical_iterations = 0.0;
   StepStatus last_status = StepStatus::kOk;
