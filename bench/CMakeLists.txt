@@ -23,8 +23,7 @@ add_library(fabric_bench_lib
   svg_plot.cc
   timed_run.cc)
 target_include_directories(fabric_bench_lib PUBLIC .)
-# timed_run.cc and mode_solve.cc solve the step's system again through sim's private system.h
-# (sim/src)
+# mode_solve.cc solves the step's system again through sim's private system.h (sim/src)
 target_include_directories(fabric_bench_lib PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 target_link_libraries(fabric_bench_lib PUBLIC fabric::sim fabric_sim_run fabric_closed_forms fabric_stability_cells
                       PRIVATE fabric_warnings)

@@ -4,7 +4,6 @@
 #include <chrono>
 
 #include "fabric/sim/contact.h"
-#include "fabric/sim/forces.h"
 #include "fabric/sim/step.h"
 
 namespace fabric::bench {

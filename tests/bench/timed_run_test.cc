@@ -11,14 +11,20 @@
 namespace fabric::bench {
 namespace {
 
-TEST(TimeSteps, CaughtMinusReleasedIsTheChangeOfTheContactSet) {
+// The paper's cloth at 16², timed from before the fingertip reaches it through its stroke (it
+// presses from 0 to 0.5 s): 100 untimed steps, then 1200
+StepTimes TimeStroke() {
   ClothOptions o;
   o.n = 16;
   auto model = sim::Compile(PaperCloth(o));
-  ASSERT_TRUE(model.ok()) << model.error();
+  EXPECT_TRUE(model.ok()) << model.error();
+  if (!model.ok()) return {};
   sim::State state = sim::MakeState(*model);
-  // from before the fingertip reaches the cloth through its stroke (it presses from 0 to 0.5 s)
-  const StepTimes t = TimeSteps(*model, state, 100, 1200, nullptr);
+  return TimeSteps(*model, state, 100, 1200, nullptr);
+}
+
+TEST(TimeSteps, CaughtMinusReleasedIsTheChangeOfTheContactSet) {
+  const StepTimes t = TimeStroke();
   ASSERT_EQ(t.caught.size(), 1200u);
   ASSERT_EQ(t.released.size(), 1200u);
   double caught = 0, released = 0;
@@ -32,12 +38,7 @@ TEST(TimeSteps, CaughtMinusReleasedIsTheChangeOfTheContactSet) {
 }
 
 TEST(TimeSteps, EachStepSolvesAtLeastOnceFromAStartNoWorseThanTheZeroGuessAfterAQuietStep) {
-  ClothOptions o;
-  o.n = 16;
-  auto model = sim::Compile(PaperCloth(o));
-  ASSERT_TRUE(model.ok()) << model.error();
-  sim::State state = sim::MakeState(*model);
-  const StepTimes t = TimeSteps(*model, state, 100, 1200, nullptr);
+  const StepTimes t = TimeStroke();
   ASSERT_EQ(t.solves.size(), 1200u);
   ASSERT_EQ(t.start_ratio.size(), 1200u);
   ASSERT_EQ(t.plane.size(), 1200u);
@@ -57,7 +58,7 @@ TEST(TimeSteps, EachStepSolvesAtLeastOnceFromAStartNoWorseThanTheZeroGuessAfterA
   // away from the contact events the extrapolation is far better than no guess at all
   EXPECT_LT(quiet_ratio / quiet, 0.2);
   EXPECT_GT(planes, 0.0);
-  EXPECT_LT(planes, 600.0) << "the plane is for the steps after a hard one";
+  EXPECT_LT(planes, 600.0) << "the plane is for the steps after a hard step or a poor start";
 }
 
 }  // namespace
