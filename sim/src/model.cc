@@ -113,16 +113,22 @@ int ForwardSlot(const SweepStream& forward, int i, int j) {
   return -1;  // not reached: the pattern is symmetric, so (j, i) of a backward (i, j) is forward
 }
 
-// The rank of each vertex in the forward sweep: part 0 ascending, part 1 descending, then the
-// separator ascending. Part 0 and part 1 share no block, so their ranks are never compared.
+// The rank of each vertex in the forward sweep: part 0 (its chain A ascending, its chain B
+// descending, then its band ascending), part 1 the same, then the separator ascending. Rows of
+// different parts or chains share no block, so only the order within a chain, and of a band
+// after its chains and the separator after everything, is ever compared.
 std::vector<int> ForwardRanks(int nv, const ThreadSplit& split) {
-  std::vector<int> rank(nv);
-  const int n1 = nv - split.part1_begin;
-  for (int v = 0; v < nv; ++v) {
-    rank[v] = v < split.part0_end ? v
-              : v >= split.part1_begin ? split.part0_end + (nv - 1 - v)
-                                       : split.part0_end + n1 + (v - split.part0_end);
+  std::vector<int> order;
+  order.reserve(nv);
+  for (int p = 0; p < 2; ++p) {
+    const int begin = p == 0 ? 0 : split.part1_begin, end = p == 0 ? split.part0_end : nv;
+    for (int v = begin; v < split.chain_a_end[p]; ++v) order.push_back(v);
+    for (int v = end - 1; v >= split.chain_b_begin[p]; --v) order.push_back(v);
+    for (int v = split.chain_a_end[p]; v < split.chain_b_begin[p]; ++v) order.push_back(v);
   }
+  for (int v = split.part0_end; v < split.part1_begin; ++v) order.push_back(v);
+  std::vector<int> rank(nv);
+  for (int r = 0; r < nv; ++r) rank[order[r]] = r;
   return rank;
 }
 
@@ -232,17 +238,33 @@ void MakeLanes(const Model& m, ThreadSplit& split) {
   AppendLanes(m, split, split.triangles_part1_end, m.num_triangles, reached);
 }
 
+// The band [a, b) of the vertex range [begin, end) that leaves [begin, a) and [b, end) about as
+// many vertices, with no row of the first coupled to the second (reach[a]: one past the largest
+// column of the rows below a); false where the narrowest such band is over an eighth of the
+// range. For a grid numbered row by row it is the two or three rows the bending stencil reaches.
+bool FindBand(const std::vector<int>& reach, int begin, int end, int& a, int& b) {
+  a = begin + 1;
+  while (a < end && a - begin < end - std::max(reach[a], a)) ++a;
+  b = std::max(reach[a], a);
+  return 8 * (b - a) <= end - begin && b < end;
+}
+
+// Each part one chain: the order of one thread (ThreadSplit::chain_a_end)
+void KeepPartsWhole(ThreadSplit& split) {
+  split.chain_a_end[0] = split.chain_b_begin[0] = split.part0_end;
+  split.chain_a_end[1] = split.chain_b_begin[1] = split.part1_begin;
+}
+
 // The split of the vertices and triangles (two threads run its parts at once; one thread
-// interleaves the parts' sweeps, whatever solver.threads says). The separator is the index
-// band [a, b) that leaves part 0 = [0, a) and part 1 = [b, nv) about as many vertices, with
-// nothing below a coupled to anything from b on; for a grid numbered row by row it is the two
-// or three rows the bending stencil reaches. A mesh numbered so that no narrow band exists (a
-// separator over an eighth of the vertices), or a tiny one, keeps everything in part 0:
-// correct, at the speed of one sweep chain.
+// interleaves the parts' sweeps). The separator is the band (FindBand) of all the vertices. A
+// mesh numbered so that no narrow band exists, or a tiny one, keeps everything in part 0:
+// correct, at the speed of one sweep chain. On two threads each part is cut by its own band
+// where that is narrow (ThreadSplit::chain_a_end).
 ThreadSplit MakeThreadSplit(const Model& m) {
   const int nv = m.num_vertices;
   ThreadSplit split;
   split.part0_end = split.part1_begin = split.vertex_half = nv;
+  KeepPartsWhole(split);
   for (int t = 0; t < m.num_triangles; ++t) split.triangles.push_back(t);
   split.triangles_part0_end = split.triangles_part1_end = m.num_triangles;
   if (nv < 16) {
@@ -251,20 +273,25 @@ ThreadSplit MakeThreadSplit(const Model& m) {
     return split;
   }
 
-  // reach[a]: one past the largest column any row below a couples to
   std::vector<int> reach(nv + 1, 0);
   for (int i = 0; i < nv; ++i) {
     int far = m.pattern.col[m.pattern.row_start[i + 1] - 1];
     if (!m.bending.row_start.empty()) far = std::max(far, m.bending.col[m.bending.row_start[i + 1] - 1]);
     reach[i + 1] = std::max(reach[i], far + 1);
   }
-  // the smallest a whose part 0 is at least part 1: a >= nv - max(reach[a], a)
-  int a = 1;
-  while (a < nv && a < nv - std::max(reach[a], a)) ++a;
-  const int b = std::max(reach[a], a);
-  if (8 * (b - a) <= nv && b < nv) {
+  int a = 0, b = 0;
+  if (FindBand(reach, 0, nv, a, b)) {
     split.part0_end = a;
     split.part1_begin = b;
+  }
+  KeepPartsWhole(split);
+  if (m.solver.threads == 2 && split.part0_end < nv) {
+    for (int p = 0; p < 2; ++p) {
+      if (FindBand(reach, p == 0 ? 0 : split.part1_begin, p == 0 ? split.part0_end : nv, a, b)) {
+        split.chain_a_end[p] = a;
+        split.chain_b_begin[p] = b;
+      }
+    }
   }
   MakeSweepStreams(m, split);
 

@@ -18,7 +18,9 @@
 // "Lower" is in the order the sweeps visit the vertices (Model::split, below): the cloth's two
 // halves at once (on two threads, or a row of each in turn on one) and the rows between them
 // last. Any order gives a valid SSOR; this one is the same for one thread and two, so the two
-// solves differ only in the order of the dot products' partial sums (round-off).
+// solves differ only in the order of the dot products' partial sums (round-off), except where
+// two threads cut each half again into two chains (ThreadSplit::chain_a_end: a 64² cloth), so
+// that each core, too, has two recurrences to overlap.
 //
 // The vectors and blocks are packed (State's Packed3 and PackedBlock, four doubles to a row):
 // one step of a sweep is a few multiply-adds of whole AVX registers, with no 3-vector
@@ -163,8 +165,15 @@ FABRIC_INLINE void BackwardRow(const SweepView& s, const SweepVectors& v, V4& do
   dot += pi * ti;
 }
 
-int PartSize(const Model& model, int part) noexcept {
-  return part == 0 ? model.split.part0_end : model.num_vertices - model.split.part1_begin;
+// A part's rows (Model::split): chain A [begin, a) ascending, chain B [b, end) descending, then
+// the band [a, b) ascending
+struct PartChains {
+  int begin, a, b, end;
+};
+PartChains ChainsOf(const Model& model, int part) noexcept {
+  const ThreadSplit& split = model.split;
+  return part == 0 ? PartChains{0, split.chain_a_end[0], split.chain_b_begin[0], split.part0_end}
+                   : PartChains{split.part1_begin, split.chain_a_end[1], split.chain_b_begin[1], model.num_vertices};
 }
 
 // Runs the rows of one part, or of both parts in one loop, a row of each in turn: a sweep is a
@@ -195,41 +204,57 @@ FABRIC_INLINE void RunInterleaved(int n0, V4& dot0, Row0&& row0, int n1, V4& dot
   dot0 = sum0, dot1 = sum1;
 }
 
-// The sweeps visit the vertices in the order of Model::split: part 0 ascending and part 1
-// descending (at once: on two threads, or interleaved on one), then the separator ascending;
-// the backward sweep in the reverse order. u = E⁻¹ w over the whole cloth; in an iteration
-// (kIteration) the backward sweep t = E⁻ᵀ p runs first, part by part, and the call returns
-// p·t + y·u. kUpdate: p = z + β p row by row inside the backward sweep.
+// The sweeps visit the vertices in the order of Model::split: the two parts at once (on two
+// threads; one thread interleaves part 0's only chain with part 1's), each part's chains a row
+// of each in turn and then its band, and last the separator ascending; the backward sweep in
+// the reverse order. u = E⁻¹ w over the whole cloth; in an iteration (kIteration) the backward
+// sweep t = E⁻ᵀ p runs first, part by part, and the call returns p·t + y·u. kUpdate: p = z + β p
+// row by row inside the backward sweep.
 template <bool kBending, bool kIteration, bool kUpdate, bool kPair = false>
 double SweepsOf(const Model& model, const State& state, const SweepVectors& v) noexcept {
   const SweepView s = ViewOf(model, state);
   const ThreadSplit& split = model.split;
-  const int nv = model.num_vertices, n0 = PartSize(model, 0), n1 = PartSize(model, 1);
-  auto back0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, split.part0_end - 1 - k); };
-  auto back1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, split.part1_begin + k); };
-  auto forward0 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration, kPair>(s, v, dot, k); };
-  auto forward1 = [&](int k, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration, kPair>(s, v, dot, nv - 1 - k); };
+  const PartChains chains[2] = {ChainsOf(model, 0), ChainsOf(model, 1)};
+  auto back = [&](int i, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, i); };
+  auto forward = [&](int i, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration, kPair>(s, v, dot, i); };
   V4 dot = {};
   if constexpr (kIteration) {
-    for (int i = split.part1_begin - 1; i >= split.part0_end; --i) BackwardRow<kBending, kUpdate>(s, v, dot, i);
+    for (int i = split.part1_begin - 1; i >= split.part0_end; --i) back(i, dot);
   }
-  V4 part_dot[2] = {{}, {}};
-  if (state.workers) {  // each thread sweeps its part backward, then forward
-    RunParts(state, [&](int m) {
-      if (m == 0) {
-        if constexpr (kIteration) RunPart(n0, part_dot[0], back0);
-        RunPart(n0, part_dot[0], forward0);
-      } else {
-        if constexpr (kIteration) RunPart(n1, part_dot[1], back1);
-        RunPart(n1, part_dot[1], forward1);
-      }
-    });
-  } else {
-    if constexpr (kIteration) RunInterleaved(n0, part_dot[0], back0, n1, part_dot[1], back1);
-    RunInterleaved(n0, part_dot[0], forward0, n1, part_dot[1], forward1);
+  // the dot products of each part's chain A (with its band) and chain B
+  V4 chain_dot[2][2] = {{{}, {}}, {{}, {}}};
+  // one part on its thread: backward its band, then its chains; forward its chains, then its band
+  auto run_part = [&](int m) FABRIC_INLINE_LAMBDA {
+    const PartChains c = chains[m];
+    V4(&d)[2] = chain_dot[m];
+    if constexpr (kIteration) {
+      RunPart(c.b - c.a, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c.b - 1 - k, sum); });
+      RunInterleaved(
+          c.a - c.begin, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c.a - 1 - k, sum); },
+          c.end - c.b, d[1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c.b + k, sum); });
+    }
+    RunInterleaved(
+        c.a - c.begin, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c.begin + k, sum); },
+        c.end - c.b, d[1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c.end - 1 - k, sum); });
+    RunPart(c.b - c.a, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c.a + k, sum); });
+  };
+  const bool cut = chains[0].a != chains[0].end || chains[1].b != chains[1].begin;
+  if (state.workers || cut) {  // (only two threads cut)
+    RunParts(state, run_part);
+  } else {  // one thread: part 0's only chain and part 1's, a row of each in turn
+    const PartChains &c0 = chains[0], &c1 = chains[1];
+    if constexpr (kIteration) {
+      RunInterleaved(
+          c0.end - c0.begin, chain_dot[0][0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c0.end - 1 - k, sum); },
+          c1.end - c1.begin, chain_dot[1][1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c1.begin + k, sum); });
+    }
+    RunInterleaved(
+        c0.end - c0.begin, chain_dot[0][0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c0.begin + k, sum); },
+        c1.end - c1.begin, chain_dot[1][1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c1.end - 1 - k, sum); });
   }
-  for (int i = split.part0_end; i < split.part1_begin; ++i) ForwardRow<kBending, kIteration, kPair>(s, v, dot, i);
-  return Sum(part_dot[0]) + Sum(part_dot[1]) + Sum(dot);
+  for (int i = split.part0_end; i < split.part1_begin; ++i) forward(i, dot);
+  // uncut, the last two are zero: the sum of one thread's order, to the bit
+  return Sum(chain_dot[0][0]) + Sum(chain_dot[1][1]) + Sum(dot) + Sum(chain_dot[0][1]) + Sum(chain_dot[1][0]);
 }
 
 // One iteration's sweeps: with p̃ = z̃ + β p̃ first when z is given, t = E⁻ᵀ p̃ and

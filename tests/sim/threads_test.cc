@@ -1,7 +1,10 @@
-// The two-thread step computes the same step as the single-thread one. Both sweep the SSOR in
-// the same order (Model::split: one thread interleaves the two parts that two threads run at
-// once), so with either preconditioner the two differ only in the order of the dot products'
-// partial sums: a few ulps per iteration, which can end a solve one iteration sooner or later.
+// The two-thread step computes the same step as the single-thread one. Up to the size where two
+// threads cut their parts again (ThreadSplit::chain_a_end; a 64² grid's, not a 32² one's) both
+// sweep the SSOR in the same order (Model::split: one thread interleaves the two parts that two
+// threads run at once), so with either preconditioner the two differ only in the order of the
+// dot products' partial sums: a few ulps per iteration, which can end a solve one iteration
+// sooner or later. Where the parts are cut, the two are different SSORs, equal to the PCG's
+// tolerance.
 // The split itself is checked: its parts share no block of A and its triangle groups write
 // disjoint rows.
 #include <gtest/gtest.h>
@@ -12,8 +15,8 @@
 namespace fabric::sim {
 namespace {
 
-State PressAndRun(int threads, int steps, PreconditionerType preconditioner) {
-  auto spec = testing::PinnedDampedCloth(0.2, 24);
+State PressAndRun(int threads, int steps, PreconditionerType preconditioner, int n = 24) {
+  auto spec = testing::PinnedDampedCloth(0.2, n);
   spec.solver.threads = threads;
   spec.solver.preconditioner = preconditioner;
   spec.solver.tolerance = 1e-8;
@@ -34,15 +37,16 @@ State PressAndRun(int threads, int steps, PreconditionerType preconditioner) {
 }
 
 // position_tolerance: of the cloth size
-void ExpectSameRun(PreconditionerType preconditioner, double position_tolerance) {
-  const State one = PressAndRun(1, 150, preconditioner), two = PressAndRun(2, 150, preconditioner);
+void ExpectSameRun(PreconditionerType preconditioner, double position_tolerance, int n = 24,
+                   double velocity_tolerance = 1e-7) {
+  const State one = PressAndRun(1, 150, preconditioner, n), two = PressAndRun(2, 150, preconditioner, n);
   const double scale = one.x.cwiseAbs().maxCoeff();
   const double dx = (one.x - two.x).cwiseAbs().maxCoeff();
   const double dv = (one.v - two.v).cwiseAbs().maxCoeff();
   std::printf("%s, threads 1 vs 2 after 150 steps: max |dx| %.3g m, max |dv| %.3g m/s\n", ToString(preconditioner),
               dx, dv);
   EXPECT_LT(dx, position_tolerance * scale);
-  EXPECT_LT(dv, 1e-7);
+  EXPECT_LT(dv, velocity_tolerance);
   EXPECT_EQ(one.fingers[0].contacts.size(), two.fingers[0].contacts.size());
 }
 
@@ -54,6 +58,13 @@ TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithBlockJacobi) {
 }
 
 TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithSsor) { ExpectSameRun(PreconditionerType::kSsor, 1e-9); }
+
+// At 64² two threads cut each part into two chains (ThreadSplit::chain_a_end), another SSOR:
+// the two runs agree to the PCG's tolerance (1e-8), not to round-off. Stated tolerances: 1e-7
+// of the cloth size, 1e-6 m/s (measured: 1.5e-9 m of 0.2 m, 9.1e-8 m/s)
+TEST(Threads, TwoThreadsCuttingTheirPartsGiveTheSingleThreadStepToThePcgTolerance) {
+  ExpectSameRun(PreconditionerType::kSsor, 1e-7, 64, 1e-6);
+}
 
 TEST(Threads, SplitPartsShareNoBlockAndTheSeparatorIsNarrow) {
   auto spec = testing::GridScene(0.2, 0.2, 32, 32, testing::ClothMaterial(true));
@@ -94,6 +105,7 @@ TEST(Threads, SplitPartsShareNoBlockAndTheSeparatorIsNarrow) {
   EXPECT_LT(m.num_triangles - s.triangles_part1_end, m.num_triangles / 8);  // few straddle
 }
 
+// below the size where two threads cut their parts
 TEST(Threads, OneThreadSweepsInTheTwoThreadOrder) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
   const Model one = testing::CompileOrDie(spec);
@@ -107,25 +119,52 @@ TEST(Threads, OneThreadSweepsInTheTwoThreadOrder) {
   EXPECT_EQ(one.split.triangles, two.split.triangles);
 }
 
+// The forward sweep's order as ThreadSplit documents it: each part's chain A ascending, its
+// chain B descending and its band ascending (part 0, then part 1), then the separator; and each
+// vertex's region in it: 0, 1, 2 the chain A, chain B and band of part 0, 3, 4, 5 those of part
+// 1, 6 the separator
+struct SweepOrder {
+  std::vector<int> position, region;
+};
+SweepOrder ForwardOrder(const Model& m) {
+  const ThreadSplit& split = m.split;
+  const int n = m.num_vertices;
+  SweepOrder o{std::vector<int>(n, -1), std::vector<int>(n, -1)};
+  int next = 0;
+  auto visit = [&](int v, int region) {
+    o.position[v] = next++;
+    o.region[v] = region;
+  };
+  for (int p = 0; p < 2; ++p) {
+    const int begin = p == 0 ? 0 : split.part1_begin, end = p == 0 ? split.part0_end : n;
+    for (int v = begin; v < split.chain_a_end[p]; ++v) visit(v, 3 * p);
+    for (int v = end - 1; v >= split.chain_b_begin[p]; --v) visit(v, 3 * p + 1);
+    for (int v = split.chain_a_end[p]; v < split.chain_b_begin[p]; ++v) visit(v, 3 * p + 2);
+  }
+  for (int v = split.part0_end; v < split.part1_begin; ++v) visit(v, 6);
+  return o;
+}
+// what no entry of A may couple: the two parts, and a part's two chains
+bool Independent(int region_i, int region_j) {
+  if (region_i == 6 || region_j == 6) return false;
+  if (region_i / 3 != region_j / 3) return true;
+  return region_i % 3 + region_j % 3 == 1;
+}
+
 // The sweeps' two streams (Model::split.forward, backward) together hold every off-diagonal
 // entry of A's pattern once, in the row it belongs to: each membrane slot with its stored block
 // and K_b's value there (a backward one through the forward slot of its mirror), each bending
-// entry outside the membrane pattern with its value. The
-// forward stream holds the columns the forward sweep visits before the row (part 0 ascending,
-// part 1 descending, then the separator ascending), the backward stream the others, none couples
-// part 0 with part 1, and each stream lays its rows out in its sweep's order.
-TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
-  const Model m = testing::CompileOrDie(testing::GridScene(0.2, 0.2, 25, 24, testing::ClothMaterial(true)));
+// entry outside the membrane pattern with its value. The forward stream holds the columns the
+// forward sweep visits before the row (ForwardOrder), the backward stream the others, no entry
+// couples the parts or a part's two chains, and each stream lays its rows out in its sweep's
+// order.
+void ExpectStreamsHoldEveryEntryOnceInTheSweepsOrder(const Model& m) {
   const ThreadSplit& split = m.split;
   const int n = m.num_vertices;
   ASSERT_LT(split.part0_end, split.part1_begin);  // a separator
-  std::vector<int> position(n);  // in the forward sweep's order
-  int next = 0;
-  for (int v = 0; v < split.part0_end; ++v) position[v] = next++;
-  for (int v = n - 1; v >= split.part1_begin; --v) position[v] = next++;
-  for (int v = split.part0_end; v < split.part1_begin; ++v) position[v] = next++;
-  auto part = [&](int v) { return v < split.part0_end ? 0 : v >= split.part1_begin ? 1 : 2; };
-
+  const SweepOrder order = ForwardOrder(m);
+  for (int v = 0; v < n; ++v) ASSERT_GE(order.position[v], 0) << "vertex " << v << " is in no region";
+  const std::vector<int>& position = order.position;
   Eigen::MatrixXd bending = Eigen::MatrixXd::Zero(n, n), seen = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXi block = Eigen::MatrixXi::Constant(n, n, -1);
   for (int i = 0; i < n; ++i) {
@@ -150,7 +189,8 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
       block_at = r.block_end, bending_at = r.bending_end;
       auto check = [&](int j) {
         EXPECT_NE(j, i);
-        EXPECT_FALSE(part(i) + part(j) == 1) << "(" << i << ", " << j << ") couples the parts";
+        EXPECT_FALSE(Independent(order.region[i], order.region[j]))
+            << "(" << i << ", " << j << ") couples regions " << order.region[i] << " and " << order.region[j];
         EXPECT_EQ(position[j] < position[i], forward) << "(" << i << ", " << j << ") in the wrong sweep";
         EXPECT_EQ(seen(i, j), 0.0) << "(" << i << ", " << j << ") twice";
         seen(i, j) = 1.0;
@@ -194,6 +234,29 @@ TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
   // a backward entry inside the membrane pattern has K_b(j, i): K_b = D' W D is symmetric up to
   // the round-off of its sums
   EXPECT_LT((bending - streamed).cwiseAbs().maxCoeff(), 1e-14 * bending.cwiseAbs().maxCoeff());
+}
+
+TEST(SweepStreams, HoldEveryOffDiagonalEntryOnceInTheSweepsOrder) {
+  ExpectStreamsHoldEveryEntryOnceInTheSweepsOrder(
+      testing::CompileOrDie(testing::GridScene(0.2, 0.2, 25, 24, testing::ClothMaterial(true))));
+}
+
+// On two threads the parts of a long grid (16 x 80: parts of 40 rows) are cut again, each by a
+// band of a few grid rows into two chains of about equal size; the streams follow that order
+TEST(SweepStreams, TwoThreadsCutEachPartOfALargeGridIntoTwoChains) {
+  auto spec = testing::GridScene(0.1, 0.5, 16, 80, testing::ClothMaterial(true));
+  spec.solver.threads = 2;
+  const Model m = testing::CompileOrDie(spec);
+  const ThreadSplit& s = m.split;
+  for (int p = 0; p < 2; ++p) {
+    const int begin = p == 0 ? 0 : s.part1_begin, end = p == 0 ? s.part0_end : m.num_vertices;
+    EXPECT_LT(begin, s.chain_a_end[p]);
+    EXPECT_LT(s.chain_a_end[p], s.chain_b_begin[p]);
+    EXPECT_LT(s.chain_b_begin[p], end);
+    EXPECT_LE(s.chain_b_begin[p] - s.chain_a_end[p], 4 * 16) << "part " << p << "'s band";
+    EXPECT_LE(std::abs((s.chain_a_end[p] - begin) - (end - s.chain_b_begin[p])), 16) << "part " << p;
+  }
+  ExpectStreamsHoldEveryEntryOnceInTheSweepsOrder(m);
 }
 
 TEST(Threads, ATinyMeshKeepsEverythingInPartZero) {

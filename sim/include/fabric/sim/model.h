@@ -110,6 +110,17 @@ struct ThreadSplit {
   // threads, or interleaved row by row on one), and then the separator (a few grid rows).
   int part0_end = 0;
   int part1_begin = 0;
+  // On two threads (solver.threads = 2) a part is cut again by a band of its own where that
+  // band is narrow (a part of a 64² grid, not of a 32² one), so that each thread, too, has two
+  // independent sweep chains to overlap: part p's rows [its begin, chain_a_end[p]) ascending and
+  // [chain_b_begin[p], its end) descending, a row of each in turn, then its band [chain_a_end[p],
+  // chain_b_begin[p]) ascending. (With one chain a thread, each core waited on its recurrence.)
+  // Uncut, part 0 is one ascending chain (both equal part0_end) and part 1 one descending chain
+  // (both equal part1_begin): the order one thread sweeps. A cut makes another sweep order, so
+  // the two-thread solve of such a cloth is another SSOR than one thread's, equal to the PCG
+  // tolerance.
+  int chain_a_end[2] = {0, 0};
+  int chain_b_begin[2] = {0, 0};
   // The forward sweep's and the backward sweep's rows. Earlier than a row of part 0 are its
   // columns below it, of part 1 those above it, of a separator row its columns in the two parts
   // and in the separator below it.
