@@ -128,7 +128,7 @@ targets() {
   local t2=$out/threads2/scaling.csv
   if [ -f "$t2" ]; then
     awk -F, 'NR > 1 && $1 == 64 {
-      printf "| 64² at 1 kHz on both cores (p99.9 < 1 ms) | two threads: median %.2f ms, p99.9 %.2f ms a step ([threads2/](perf/threads2/)); the 60 s haptic loop (bench/client/haptic_loop_bench.sh) is not run when a step alone misses 1 ms | %s |\n", $6 / 1000, $8 / 1000, ($8 < 1000 ? "step fits" : "no") }
+      printf "| 64² at 1 kHz on both cores (p99.9 < 1 ms) | two threads: median %.2f ms, p99.9 %.2f ms a step ([threads2/](perf/threads2/)); the 60 s haptic loop at 64², run by hand (`bench/client/haptic_loop_bench.sh 60 circle 20 2 64`): [haptic-client.md](haptic-client.md#measured-benchmark-not-a-test) | %s |\n", $6 / 1000, $8 / 1000, ($8 < 1000 ? "step fits" : "no") }
       NR > 1 && $1 == 128 {
       printf "| 128² at 250 Hz or better, two threads | %.2f ms (%.0f Hz) | %s |\n", $6 / 1000, 1e6 / $6, ($6 <= 4000 ? "yes" : "no") }' "$t2"
   fi

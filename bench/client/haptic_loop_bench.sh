@@ -3,26 +3,41 @@
 # against fabric-device-emulator over UDP on 127.0.0.1 for DURATION seconds (default 60),
 # the emulator playing SCRIPT (default circle, the paper's psychometric exploration), the solver
 # capped at ITERATIONS PCG iterations per step (default 20; 0 keeps the scene's 100), the step
-# on THREADS solver threads (default 1; 2 sweeps the two halves of the cloth at once).
-# Prints the achieved rate, step-time percentiles, deadline misses, period jitter and the
-# device-to-force latency, and the machine they were measured on.
+# on THREADS solver threads (default 1; 2 sweeps the two halves of the cloth at once), the
+# cloth at RESOLUTION x RESOLUTION vertices (default 32, the scene's own; 64 is issue 5's
+# both-cores target). Prints the achieved rate, step-time percentiles, deadline misses, period
+# jitter and the device-to-force latency, and the machine they were measured on.
 #
-#   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS] [THREADS]   (after building into build/)
+#   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS] [THREADS] [RESOLUTION]
+#   (after building into build/)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 duration=${1:-60}
 script=${2:-circle}
 iterations=${3:-20}
 threads=${4:-1}
+resolution=${5:-32}
 bin=build/bin
 out=$(mktemp -d)
+scene=examples/figure8-press.json
+if [ "$resolution" != 32 ]; then
+  scene=$out/figure8-press-$resolution.json
+  python3 - "$resolution" examples/figure8-press.json "$scene" <<'PY'
+import json, sys
+n = int(sys.argv[1])
+s = json.load(open(sys.argv[2]))
+s["mesh"]["grid"]["resolution"] = [n, n]
+s["name"] += f" ({n} x {n} vertices)"
+json.dump(s, open(sys.argv[3], "w"), indent=1)
+PY
+fi
 port=$((20000 + RANDOM % 20000))
 
 "$bin/fabric-device-emulator" --port "$port" --script "$script" --duration "$((duration + 2))" \
   --record "$out/device.json" --record-every 100 > "$out/device.out" &
 emulator=$!
 sleep 0.3
-"$bin/fabric-client" haptic --scene examples/figure8-press.json --device "udp://127.0.0.1:$port" \
+"$bin/fabric-client" haptic --scene "$scene" --device "udp://127.0.0.1:$port" \
   --duration "$duration" --record "$out/session.json" --record-every 100 --max-iterations "$iterations" \
   --solver-threads "$threads" --quiet
 wait "$emulator"
