@@ -117,8 +117,8 @@ struct ThreadSplit {
   // chain_b_begin[p]) ascending. (With one chain a thread, each core waited on its recurrence.)
   // Uncut, part 0 is one ascending chain (both equal part0_end) and part 1 one descending chain
   // (both equal part1_begin): the order one thread sweeps. A cut makes another sweep order, so
-  // the two-thread solve of such a cloth is another SSOR than one thread's, equal to the PCG
-  // tolerance.
+  // the two-thread solve of such a cloth is another SSOR than one thread's, agreeing with it to
+  // the PCG tolerance.
   int chain_a_end[2] = {0, 0};
   int chain_b_begin[2] = {0, 0};
   // The forward sweep's and the backward sweep's rows. Earlier than a row of part 0 are its
