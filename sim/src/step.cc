@@ -388,8 +388,9 @@ StepStatus Step(const Model& model, State& state) noexcept {
 
   // velocity and position update
   if (guard) {
-    state.v = state.trial_v;
-    state.x = state.trial_x;
+    // swapped, not copied: the trial vectors are scratch, rewritten by the next MakeTrial
+    state.v.swap(state.trial_v);
+    state.x.swap(state.trial_x);
     // the rotations at the new positions are the next step's (see `reuse`)
     state.rotation.swap(state.trial_rotation);
     state.guard_stress.swap(state.trial_stress);
