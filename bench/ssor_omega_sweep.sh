@@ -18,19 +18,12 @@ omegas=("$@")
 [ ${#omegas[@]} -gt 0 ] || omegas=(1.1 1.2 1.3 1.4 1.5 1.6 1.7 1.8 1.9)
 out=$(mktemp -d)
 trap 'rm -r "$out"' EXIT
-scene() {  # SIZE OMEGA TOLERANCE FILE (OMEGA 0: the default)
-  python3 - "$@" <<'PY'
-import json, sys
-n, omega, tol, path = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
-d = json.load(open('examples/figure8-press.json'))
-d['mesh']['grid']['resolution'] = [n, n]
-d['solver']['tolerance'] = tol
-if tol < 1e-6:
-    d['solver'].update(max_iterations=5000, velocity_tolerance=0)
-if omega > 0:
-    d['solver']['ssor_omega'] = omega
-json.dump(d, open(path, 'w'))
-PY
+scene() {  # SIZE OMEGA TOLERANCE FILE (OMEGA 0: the default; a tolerance below 1e-6 lifts the
+           # iteration cap and the velocity floor)
+  local settings=(--solver "tolerance=$3")
+  [ "$(python3 -c "print($3 < 1e-6)")" = True ] && settings+=(--solver max_iterations=5000 --solver velocity_tolerance=0)
+  [ "$2" != 0 ] && settings+=(--solver "ssor_omega=$2")
+  bench/scene_variant.py examples/figure8-press.json "$4" --resolution "$1" "${settings[@]}"
 }
 echo "size  omega  iterations mean / median / max  rms / max distance from the 1e-10 solve (m)"
 for n in 16 32 64 128; do

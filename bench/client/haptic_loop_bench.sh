@@ -11,6 +11,10 @@
 #   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS] [THREADS] [RESOLUTION]
 #   (after building into build/)
 set -euo pipefail
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
+  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+  exit 0
+fi
 cd "$(dirname "$0")/../.."
 duration=${1:-60}
 script=${2:-circle}
@@ -22,14 +26,7 @@ out=$(mktemp -d)
 scene=examples/figure8-press.json
 if [ "$resolution" != 32 ]; then
   scene=$out/figure8-press-$resolution.json
-  python3 - "$resolution" examples/figure8-press.json "$scene" <<'PY'
-import json, sys
-n = int(sys.argv[1])
-s = json.load(open(sys.argv[2]))
-s["mesh"]["grid"]["resolution"] = [n, n]
-s["name"] += f" ({n} x {n} vertices)"
-json.dump(s, open(sys.argv[3], "w"), indent=1)
-PY
+  bench/scene_variant.py examples/figure8-press.json "$scene" --resolution "$resolution"
 fi
 port=$((20000 + RANDOM % 20000))
 

@@ -121,7 +121,7 @@ std::vector<int> ForwardRanks(int nv, const ThreadSplit& split) {
   std::vector<int> order;
   order.reserve(nv);
   for (int p = 0; p < 2; ++p) {
-    const int begin = p == 0 ? 0 : split.part1_begin, end = p == 0 ? split.part0_end : nv;
+    const auto [begin, end] = split.Part(p, nv);
     for (int v = begin; v < split.chain_a_end[p]; ++v) order.push_back(v);
     for (int v = end - 1; v >= split.chain_b_begin[p]; --v) order.push_back(v);
     for (int v = split.chain_a_end[p]; v < split.chain_b_begin[p]; ++v) order.push_back(v);
@@ -287,7 +287,7 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   KeepPartsWhole(split);
   if (m.solver.threads == 2 && split.part0_end < nv) {
     for (int p = 0; p < 2; ++p) {
-      if (FindBand(reach, p == 0 ? 0 : split.part1_begin, p == 0 ? split.part0_end : nv, a, b)) {
+      if (FindBand(reach, split.Part(p, nv).begin, split.Part(p, nv).end, a, b)) {
         split.chain_a_end[p] = a;
         split.chain_b_begin[p] = b;
       }

@@ -165,15 +165,22 @@ FABRIC_INLINE void BackwardRow(const SweepView& s, const SweepVectors& v, V4& do
   dot += pi * ti;
 }
 
-// A part's rows (Model::split): chain A [begin, a) ascending, chain B [b, end) descending, then
-// the band [a, b) ascending
+// Rows the forward sweep visits one after the other: first, first + step, ... (n rows, step
+// 1 or -1); the backward sweep visits them in the reverse order
+struct Chain {
+  int first, step, n;
+};
+FABRIC_INLINE int ForwardRowOf(const Chain& c, int k) noexcept { return c.first + c.step * k; }
+FABRIC_INLINE int BackwardRowOf(const Chain& c, int k) noexcept { return c.first + c.step * (c.n - 1 - k); }
+// A part's rows (Model::split): chain A ascending, chain B descending, then its band ascending
 struct PartChains {
-  int begin, a, b, end;
+  Chain a, b, band;
 };
 PartChains ChainsOf(const Model& model, int part) noexcept {
   const ThreadSplit& split = model.split;
-  return part == 0 ? PartChains{0, split.chain_a_end[0], split.chain_b_begin[0], split.part0_end}
-                   : PartChains{split.part1_begin, split.chain_a_end[1], split.chain_b_begin[1], model.num_vertices};
+  const auto [begin, end] = split.Part(part, model.num_vertices);
+  const int a = split.chain_a_end[part], b = split.chain_b_begin[part];
+  return PartChains{Chain{begin, 1, a - begin}, Chain{end - 1, -1, end - b}, Chain{a, 1, b - a}};
 }
 
 // Runs the rows of one part, or of both parts in one loop, a row of each in turn: a sweep is a
@@ -221,36 +228,37 @@ double SweepsOf(const Model& model, const State& state, const SweepVectors& v) n
   if constexpr (kIteration) {
     for (int i = split.part1_begin - 1; i >= split.part0_end; --i) back(i, dot);
   }
+  // two chains, a row of each in turn, in the backward and in the forward sweep's order
+  auto back_pair = [&](const Chain& x, V4& dot_x, const Chain& y, V4& dot_y) FABRIC_INLINE_LAMBDA {
+    RunInterleaved(
+        x.n, dot_x, [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(BackwardRowOf(x, k), sum); },
+        y.n, dot_y, [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(BackwardRowOf(y, k), sum); });
+  };
+  auto forward_pair = [&](const Chain& x, V4& dot_x, const Chain& y, V4& dot_y) FABRIC_INLINE_LAMBDA {
+    RunInterleaved(
+        x.n, dot_x, [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(ForwardRowOf(x, k), sum); },
+        y.n, dot_y, [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(ForwardRowOf(y, k), sum); });
+  };
   // the dot products of each part's chain A (with its band) and chain B
   V4 chain_dot[2][2] = {{{}, {}}, {{}, {}}};
   // one part on its thread: backward its band, then its chains; forward its chains, then its band
   auto run_part = [&](int m) FABRIC_INLINE_LAMBDA {
-    const PartChains c = chains[m];
+    const PartChains& c = chains[m];
     V4(&d)[2] = chain_dot[m];
     if constexpr (kIteration) {
-      RunPart(c.b - c.a, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c.b - 1 - k, sum); });
-      RunInterleaved(
-          c.a - c.begin, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c.a - 1 - k, sum); },
-          c.end - c.b, d[1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c.b + k, sum); });
+      RunPart(c.band.n, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(BackwardRowOf(c.band, k), sum); });
+      back_pair(c.a, d[0], c.b, d[1]);
     }
-    RunInterleaved(
-        c.a - c.begin, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c.begin + k, sum); },
-        c.end - c.b, d[1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c.end - 1 - k, sum); });
-    RunPart(c.b - c.a, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c.a + k, sum); });
+    forward_pair(c.a, d[0], c.b, d[1]);
+    RunPart(c.band.n, d[0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(ForwardRowOf(c.band, k), sum); });
   };
-  const bool cut = chains[0].a != chains[0].end || chains[1].b != chains[1].begin;
+  // uncut, part 0 is its chain A and part 1 its chain B
+  const bool cut = chains[0].b.n > 0 || chains[1].a.n > 0;
   if (state.workers || cut) {  // (only two threads cut)
     RunParts(state, run_part);
   } else {  // one thread: part 0's only chain and part 1's, a row of each in turn
-    const PartChains &c0 = chains[0], &c1 = chains[1];
-    if constexpr (kIteration) {
-      RunInterleaved(
-          c0.end - c0.begin, chain_dot[0][0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c0.end - 1 - k, sum); },
-          c1.end - c1.begin, chain_dot[1][1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(c1.begin + k, sum); });
-    }
-    RunInterleaved(
-        c0.end - c0.begin, chain_dot[0][0], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c0.begin + k, sum); },
-        c1.end - c1.begin, chain_dot[1][1], [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(c1.end - 1 - k, sum); });
+    if constexpr (kIteration) back_pair(chains[0].a, chain_dot[0][0], chains[1].b, chain_dot[1][1]);
+    forward_pair(chains[0].a, chain_dot[0][0], chains[1].b, chain_dot[1][1]);
   }
   for (int i = split.part0_end; i < split.part1_begin; ++i) forward(i, dot);
   // uncut, the last two are zero: the sum of one thread's order, to the bit

@@ -63,6 +63,13 @@ TEST(Threads, TwoThreadsGiveTheSingleThreadStepWithSsor) { ExpectSameRun(Precond
 // the two runs agree to the PCG's tolerance (1e-8), not to round-off. Stated tolerances: 1e-7
 // of the cloth size, 1e-6 m/s (measured: 1.5e-9 m of 0.2 m, 9.1e-8 m/s)
 TEST(Threads, TwoThreadsCuttingTheirPartsGiveTheSingleThreadStepToThePcgTolerance) {
+  // the scene of the runs is cut on two threads (else this would compare one order with itself)
+  auto spec = testing::PinnedDampedCloth(0.2, 64);
+  spec.solver.threads = 2;
+  const Model two = testing::CompileOrDie(spec);
+  for (int p = 0; p < 2; ++p) {
+    ASSERT_LT(two.split.chain_a_end[p], two.split.chain_b_begin[p]) << "part " << p << " is not cut";
+  }
   ExpectSameRun(PreconditionerType::kSsor, 1e-7, 64, 1e-6);
 }
 
@@ -136,7 +143,7 @@ SweepOrder ForwardOrder(const Model& m) {
     o.region[v] = region;
   };
   for (int p = 0; p < 2; ++p) {
-    const int begin = p == 0 ? 0 : split.part1_begin, end = p == 0 ? split.part0_end : n;
+    const auto [begin, end] = split.Part(p, n);
     for (int v = begin; v < split.chain_a_end[p]; ++v) visit(v, 3 * p);
     for (int v = end - 1; v >= split.chain_b_begin[p]; --v) visit(v, 3 * p + 1);
     for (int v = split.chain_a_end[p]; v < split.chain_b_begin[p]; ++v) visit(v, 3 * p + 2);
@@ -249,7 +256,7 @@ TEST(SweepStreams, TwoThreadsCutEachPartOfALargeGridIntoTwoChains) {
   const Model m = testing::CompileOrDie(spec);
   const ThreadSplit& s = m.split;
   for (int p = 0; p < 2; ++p) {
-    const int begin = p == 0 ? 0 : s.part1_begin, end = p == 0 ? s.part0_end : m.num_vertices;
+    const auto [begin, end] = s.Part(p, m.num_vertices);
     EXPECT_LT(begin, s.chain_a_end[p]);
     EXPECT_LT(s.chain_a_end[p], s.chain_b_begin[p]);
     EXPECT_LT(s.chain_b_begin[p], end);

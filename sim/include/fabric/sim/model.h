@@ -121,6 +121,13 @@ struct ThreadSplit {
   // the PCG tolerance.
   int chain_a_end[2] = {0, 0};
   int chain_b_begin[2] = {0, 0};
+  // part p's vertex range: [0, part0_end) or [part1_begin, num_vertices)
+  struct Range {
+    int begin, end;
+  };
+  Range Part(int p, int num_vertices) const noexcept {
+    return p == 0 ? Range{0, part0_end} : Range{part1_begin, num_vertices};
+  }
   // The forward sweep's and the backward sweep's rows. Earlier than a row of part 0 are its
   // columns below it, of part 1 those above it, of a separator row its columns in the two parts
   // and in the separator below it.
