@@ -24,6 +24,7 @@ base=$1 new=$2
 shift 2
 size=32 threads=1 rounds=5 steps=1500
 while [ $# -gt 0 ]; do
+  [ $# -ge 2 ] || { echo "ab_compare.sh: $1 needs a value (see --help)" >&2; exit 2; }
   case "$1" in
     --size) size=$2 ;;
     --threads) threads=$2 ;;
