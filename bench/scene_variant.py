@@ -17,17 +17,20 @@ def main():
     parser.add_argument("--solver", action="append", default=[], metavar="KEY=VALUE",
                         help="a solver setting to set (repeatable)")
     args = parser.parse_args()
-    scene = json.load(open(args.scene))
+    with open(args.scene) as f:
+        scene = json.load(f)
     if args.resolution:
         scene["mesh"]["grid"]["resolution"] = [args.resolution, args.resolution]
         scene["name"] = f'{scene.get("name", "scene")} ({args.resolution} x {args.resolution} vertices)'
     for setting in args.solver:
-        key, _, value = setting.partition("=")
+        key, _, text = setting.partition("=")
         try:
-            scene.setdefault("solver", {})[key] = json.loads(value)
+            value = json.loads(text)
         except json.JSONDecodeError:
-            scene["solver"][key] = value
-    json.dump(scene, open(args.out, "w"), indent=1)
+            value = text
+        scene.setdefault("solver", {})[key] = value
+    with open(args.out, "w") as f:
+        json.dump(scene, f, indent=1)
 
 
 if __name__ == "__main__":

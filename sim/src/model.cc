@@ -287,7 +287,8 @@ ThreadSplit MakeThreadSplit(const Model& m) {
   KeepPartsWhole(split);
   if (m.solver.threads == 2 && split.part0_end < nv) {
     for (int p = 0; p < 2; ++p) {
-      if (FindBand(reach, split.Part(p, nv).begin, split.Part(p, nv).end, a, b)) {
+      const auto [begin, end] = split.Part(p, nv);
+      if (FindBand(reach, begin, end, a, b)) {
         split.chain_a_end[p] = a;
         split.chain_b_begin[p] = b;
       }

@@ -224,9 +224,10 @@ double SweepsOf(const Model& model, const State& state, const SweepVectors& v) n
   const PartChains chains[2] = {ChainsOf(model, 0), ChainsOf(model, 1)};
   auto back = [&](int i, V4& dot) FABRIC_INLINE_LAMBDA { BackwardRow<kBending, kUpdate>(s, v, dot, i); };
   auto forward = [&](int i, V4& dot) FABRIC_INLINE_LAMBDA { ForwardRow<kBending, kIteration, kPair>(s, v, dot, i); };
+  const Chain separator{split.part0_end, 1, split.part1_begin - split.part0_end};
   V4 dot = {};
   if constexpr (kIteration) {
-    for (int i = split.part1_begin - 1; i >= split.part0_end; --i) back(i, dot);
+    RunPart(separator.n, dot, [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { back(BackwardRowOf(separator, k), sum); });
   }
   // two chains, a row of each in turn, in the backward and in the forward sweep's order
   auto back_pair = [&](const Chain& x, V4& dot_x, const Chain& y, V4& dot_y) FABRIC_INLINE_LAMBDA {
@@ -260,7 +261,7 @@ double SweepsOf(const Model& model, const State& state, const SweepVectors& v) n
     if constexpr (kIteration) back_pair(chains[0].a, chain_dot[0][0], chains[1].b, chain_dot[1][1]);
     forward_pair(chains[0].a, chain_dot[0][0], chains[1].b, chain_dot[1][1]);
   }
-  for (int i = split.part0_end; i < split.part1_begin; ++i) forward(i, dot);
+  RunPart(separator.n, dot, [&](int k, V4& sum) FABRIC_INLINE_LAMBDA { forward(ForwardRowOf(separator, k), sum); });
   // uncut, the last two are zero: the sum of one thread's order, to the bit
   return Sum(chain_dot[0][0]) + Sum(chain_dot[1][1]) + Sum(dot) + Sum(chain_dot[0][1]) + Sum(chain_dot[1][0]);
 }
