@@ -23,7 +23,9 @@ const char* const kScalingHelp =
     "  size (default 1500, 1000 at 128²), after 500 untimed steps. --size N: that grid only.\n"
     "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md; with --per-step also\n"
     "  scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
-    "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail).\n";
+    "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail), its\n"
+    "  PCG solves, the start's residual over the zero guess's, the zero guess's residual (the\n"
+    "  tolerance's reference, in the preconditioner's norm) and whether it started in the plane.\n";
 
 namespace {
 
@@ -99,13 +101,14 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(Summarise(times.contacts).mean)});
     if (options.per_step) {
       CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
-                              "solves", "start_residual_ratio", "plane"});
+                              "solves", "start_residual_ratio", "zero_guess_residual", "plane"});
       for (size_t k = 0; k < times.step_us.size(); ++k) {
         steps_csv.Row({std::to_string(warmup + static_cast<long>(k) + 1),
                        CsvNumber((warmup + static_cast<double>(k) + 1) * model->dt), CsvNumber(times.step_us[k]),
                        CsvNumber(times.iterations[k]), CsvNumber(times.contacts[k]), CsvNumber(times.caught[k]),
                        CsvNumber(times.released[k]), CsvNumber(times.solves[k]),
-                       CsvNumber(times.start_ratio[k]), CsvNumber(times.plane[k])});
+                       CsvNumber(times.start_ratio[k]), CsvNumber(times.zero_guess_residual[k]),
+                       CsvNumber(times.plane[k])});
       }
       report.Csv("scaling_steps_" + std::to_string(n) + ".csv", steps_csv);
     }

@@ -53,6 +53,7 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
     t.plane.push_back(state.last_solve.plane ? 1.0 : 0.0);
     const double reference = state.last_solve.initial_residual;
     t.start_ratio.push_back(reference > 0.0 ? state.last_solve.start_residual / reference : 0.0);
+    t.zero_guess_residual.push_back(reference);
     if (status == sim::StepStatus::kNotConverged) ++t.not_converged;
     if (status == sim::StepStatus::kEnergyGrowth) ++t.energy_corrected;
     if (sim::Rejected(status)) ++t.rejected;

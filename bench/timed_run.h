@@ -16,6 +16,7 @@ struct StepTimes {
   std::vector<double> caught, released;  // vertices that came into / left the fingertips' contact sets
   std::vector<double> solves;          // PCG solves per step (a contact let go of solves again)
   std::vector<double> start_ratio;     // the start's residual over the zero guess's (last solve)
+  std::vector<double> zero_guess_residual;  // the zero guess's preconditioned residual, the tolerance's reference
   std::vector<double> plane;           // 1 where the (last) PCG solve started from the plane
   long not_converged = 0, rejected = 0;
   long energy_corrected = 0;  // kEnergyGrowth: taken after the energy guard corrected them

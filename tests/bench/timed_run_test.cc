@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "fabric/sim/state.h"
 #include "scenes.h"
 
@@ -59,6 +62,29 @@ TEST(TimeSteps, EachStepSolvesAtLeastOnceFromAStartNoWorseThanTheZeroGuessAfterA
   EXPECT_LT(quiet_ratio / quiet, 0.2);
   EXPECT_GT(planes, 0.0);
   EXPECT_LT(planes, 600.0) << "the plane is for the steps after a hard step or a poor start";
+}
+
+// The tolerance's reference is the residual of the zero guess, S (b - A q): a caught vertex's
+// prescribed velocity, felt by its neighbours, makes it larger than in the quiet steps
+TEST(TimeSteps, ACatchRaisesTheZeroGuessResidualTheToleranceIsRelativeTo) {
+  const StepTimes t = TimeStroke();
+  ASSERT_EQ(t.zero_guess_residual.size(), 1200u);
+  std::vector<double> quiet;
+  double catches = 0.0;
+  int caught_steps = 0;
+  for (size_t k = 0; k < t.zero_guess_residual.size(); ++k) {
+    EXPECT_GT(t.zero_guess_residual[k], 0.0) << "step " << k;
+    if (t.caught[k] > 0.0 && t.released[k] == 0.0) {
+      catches += t.zero_guess_residual[k];
+      ++caught_steps;
+    } else if (t.caught[k] + t.released[k] == 0.0) {
+      quiet.push_back(t.zero_guess_residual[k]);
+    }
+  }
+  ASSERT_GT(caught_steps, 0);
+  ASSERT_GT(quiet.size(), 100u);
+  std::nth_element(quiet.begin(), quiet.begin() + quiet.size() / 2, quiet.end());
+  EXPECT_GT(catches / caught_steps, 2.0 * quiet[quiet.size() / 2]);
 }
 
 }  // namespace
