@@ -189,6 +189,8 @@ Outcome<int> SeedMissing(Store& store) {
     if (existing.ok()) continue;
     if (existing.code != StoreCode::kNotFound) return Outcome<int>::Fail(existing.code, existing.message);
     auto created = store.CreateFabric(seed.spec, "seed", seed.id, true);
+    // another server on the same (PostgreSQL) catalogue seeded it in between
+    if (created.code == StoreCode::kConflict && store.GetFabric(seed.id, 1).ok()) continue;
     if (!created.ok()) return Outcome<int>::Fail(created.code, created.message);
     ++added;
   }

@@ -21,7 +21,8 @@ Result<std::vector<SeedFabric>> ParseSeed(std::string_view text);
 // The embedded seed file.
 std::string_view EmbeddedSeedText();
 
-// Inserts every seed fabric whose id the store does not hold yet; returns how many.
+// Inserts every seed fabric whose id the store does not hold yet; returns how many. Safe when
+// several servers seed one catalogue at once: a seed another one inserted first is skipped.
 Outcome<int> SeedMissing(Store& store);
 
 }  // namespace fabric::catalog

@@ -1,6 +1,7 @@
 // The catalogue's storage interface: fabrics with immutable versions, sessions, session
-// results and API token hashes. SQLite implements it (sqlite_store.h); a PostgreSQL backend
-// can implement the same interface later. Every change is one transaction.
+// results and API token hashes. SQLite implements it (sqlite_store.h), and PostgreSQL for a
+// catalogue several servers share (postgres_store.h); tests/catalog/store_contract_test.cc holds
+// both to the same contract. Every change is one transaction.
 #pragma once
 
 #include <cstdint>
