@@ -6,6 +6,7 @@
 
 #include <boost/asio/signal_set.hpp>
 
+#include "fabric/catalog/postgres_store.h"
 #include "fabric/catalog/seed.h"
 #include "fabric/catalog/sqlite_store.h"
 #include "fabric/server/api.h"
@@ -22,6 +23,7 @@ namespace {
 using namespace fabric;
 
 Result<std::unique_ptr<catalog::Store>> OpenStore(const std::string& requested) {
+  if (catalog::IsPostgresConninfo(requested)) return catalog::OpenPostgresStore(requested);
   const std::string path = requested.empty() ? server::DefaultDatabasePath() : requested;
   std::error_code ec;
   const auto parent = std::filesystem::path(path).parent_path();

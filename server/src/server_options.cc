@@ -22,14 +22,16 @@ std::string ServerUsage() {
 
 usage:
   fabric-server [options]                      serve (no options: 127.0.0.1:8080, default database)
-  fabric-server token create --role ROLE [--label TEXT] [--db PATH]
+  fabric-server token create --role ROLE [--label TEXT] [--db DB]
                                                create an API token; it is printed once, only its
                                                SHA-256 is stored (roles: viewer, designer,
                                                reviewer, admin)
 
 options:
-  --db PATH             SQLite database (created, migrated and seeded on first run);
-                        default $XDG_DATA_HOME/fabrichand/catalog.db
+  --db DB               the catalogue (created, migrated and seeded on first run): a SQLite
+                        file, default $XDG_DATA_HOME/fabrichand/catalog.db, or a PostgreSQL
+                        database that several servers may share, as a postgresql:// URI or
+                        libpq key=value pairs ("host=/run/postgresql dbname=fabrichand")
   --listen HOST:PORT    address to serve on (default 127.0.0.1:8080; port 0 = any free port)
   --web-root DIR        static files served at / (default: the source tree's web/)
   --private             every read needs a token (default: the portfolio is public)

@@ -15,3 +15,7 @@ fabric_add_test(server_units_test SOURCES api_route_test.cc request_target_test.
 # the HTTP session on Beast's test::stream (a private header of server/)
 fabric_add_test(server_http_session_test SOURCES http_session_test.cc LIBS fabric::server)
 target_include_directories(server_http_session_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
+# two fabric-server processes on one PostgreSQL catalogue (the test server of tests/CMakeLists.txt)
+fabric_add_test(server_postgres_test SOURCES server_postgres_test.cc
+                LIBS fabric_server_test_support fabric_postgres_test_support
+                PROPERTIES ${FABRIC_POSTGRES_TEST_PROPERTIES})

@@ -98,9 +98,18 @@ int ServerProcess::Wait() {
   return -1;
 }
 
+namespace {
+// a word for sh -c: in single quotes, each ' in it as '\''
+std::string ShellQuote(const std::string& word) {
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
 std::string CreateToken(const std::string& db, const std::string& role) {
-  const std::string cmd = std::string(FABRIC_SERVER_BINARY) + " token create --role " + role + " --db '" + db +
-                          "' 2>/dev/null";
+  const std::string cmd = std::string(FABRIC_SERVER_BINARY) + " token create --role " + ShellQuote(role) + " --db " +
+                          ShellQuote(db) + " 2>/dev/null";
   FILE* f = popen(cmd.c_str(), "r");
   if (!f) return "";
   std::array<char, 256> buf{};
