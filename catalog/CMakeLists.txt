@@ -22,6 +22,7 @@ add_library(fabric_catalog
   src/sqlite_migrations.cc
   src/sqlite_store.cc
   src/sqlite_store_sessions.cc
+  src/store_sql.cc
   ${CMAKE_CURRENT_BINARY_DIR}/seed_json.cc)
 add_library(fabric::catalog ALIAS fabric_catalog)
 target_include_directories(fabric_catalog PUBLIC include PRIVATE src)

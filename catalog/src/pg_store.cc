@@ -7,6 +7,7 @@
 #include "ids.h"
 #include "pg_guard.h"
 #include "pg_migrations.h"
+#include "store_sql.h"
 
 namespace fabric::catalog {
 
@@ -32,7 +33,8 @@ Result<std::unique_ptr<Store>> OpenPostgresStore(const std::string& conninfo, co
 namespace pg {
 namespace {
 
-constexpr const char* kVersionColumns = "v.fabric_id, v.version, v.created_at, v.uploaded_by, v.spec_json";
+using store_sql::ContainsPattern;
+using store_sql::kVersionColumns;
 
 FabricVersion ReadVersion(const Rows& rows, int row) {
   FabricVersion v;
@@ -44,16 +46,6 @@ FabricVersion ReadVersion(const Rows& rows, int row) {
   if (!spec) throw PgError("stored fabric " + v.fabric_id + " is unreadable: " + spec.error(), "XX001");
   v.spec = std::move(spec.value());
   return v;
-}
-
-// ILIKE pattern for a substring, with the user's % and _ taken literally
-std::string ContainsPattern(const std::string& text) {
-  std::string out = "%";
-  for (char c : text) {
-    if (c == '%' || c == '_' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "%";
 }
 
 void InsertVersion(Connection& conn, const FabricVersion& v) {

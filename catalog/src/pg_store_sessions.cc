@@ -2,18 +2,16 @@
 #include "ids.h"
 #include "pg_guard.h"
 #include "pg_store_impl.h"
+#include "store_sql.h"
 
 namespace fabric::catalog::pg {
 namespace {
 
-constexpr const char* kSessionColumns =
-    "id, fabric_id, fabric_version, kind, probe, state, created_at, updated_at, created_by, error";
+using store_sql::kResultColumns;
+using store_sql::kSessionColumns;
 
 SessionState StateFromString(const std::string& s) {
-  for (auto st : {SessionState::kOpen, SessionState::kQueued, SessionState::kRunning, SessionState::kDone,
-                  SessionState::kFailed, SessionState::kCancelled}) {
-    if (s == ToString(st)) return st;
-  }
+  if (auto state = store_sql::SessionStateFromString(s)) return *state;
   throw PgError("stored session state '" + s + "' is unknown", "XX001");
 }
 
@@ -40,9 +38,6 @@ std::optional<SessionRecord> FindSession(Connection& conn, const std::string& id
   if (rows.empty()) return std::nullopt;
   return ReadSession(rows, 0);
 }
-
-constexpr const char* kResultColumns =
-    "r.session_id, r.idempotency_key, r.body_sha256, r.result_json, r.created_at, r.uploaded_by";
 
 ResultRecord ReadResult(const Rows& rows, int row) {
   ResultRecord r;

@@ -4,6 +4,7 @@
 #include "ids.h"
 #include "sqlite_guard.h"
 #include "sqlite_migrations.h"
+#include "store_sql.h"
 
 namespace fabric::catalog {
 
@@ -20,8 +21,8 @@ Result<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path, const Sq
 namespace sqlite {
 namespace {
 
-constexpr const char* kVersionColumns =
-    "v.fabric_id, v.version, v.created_at, v.uploaded_by, v.spec_json";
+using store_sql::ContainsPattern;
+using store_sql::kVersionColumns;
 
 FabricVersion ReadVersion(const Query& q) {
   FabricVersion v;
@@ -33,16 +34,6 @@ FabricVersion ReadVersion(const Query& q) {
   if (!spec) throw SqliteError("stored fabric " + v.fabric_id + " is unreadable: " + spec.error(), SQLITE_CORRUPT);
   v.spec = std::move(spec.value());
   return v;
-}
-
-// LIKE pattern for a case-insensitive substring, with the user's % and _ taken literally
-std::string ContainsPattern(const std::string& text) {
-  std::string out = "%";
-  for (char c : text) {
-    if (c == '%' || c == '_' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "%";
 }
 
 }  // namespace

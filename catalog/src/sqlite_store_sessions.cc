@@ -2,6 +2,7 @@
 #include "ids.h"
 #include "sqlite_guard.h"
 #include "sqlite_store_impl.h"
+#include "store_sql.h"
 
 namespace fabric::catalog {
 
@@ -22,14 +23,11 @@ const char* ToString(SessionState state) {
 namespace sqlite {
 namespace {
 
-constexpr const char* kSessionColumns =
-    "id, fabric_id, fabric_version, kind, probe, state, created_at, updated_at, created_by, error";
+using store_sql::kResultColumns;
+using store_sql::kSessionColumns;
 
 SessionState StateFromString(const std::string& s) {
-  for (auto st : {SessionState::kOpen, SessionState::kQueued, SessionState::kRunning, SessionState::kDone,
-                  SessionState::kFailed, SessionState::kCancelled}) {
-    if (s == ToString(st)) return st;
-  }
+  if (auto state = store_sql::SessionStateFromString(s)) return *state;
   throw SqliteError("stored session state '" + s + "' is unknown", SQLITE_CORRUPT);
 }
 
@@ -54,9 +52,6 @@ std::optional<SessionRecord> FindSession(Connection& conn, const std::string& id
   if (!q.Step()) return std::nullopt;
   return ReadSession(q);
 }
-
-constexpr const char* kResultColumns =
-    "r.session_id, r.idempotency_key, r.body_sha256, r.result_json, r.created_at, r.uploaded_by";
 
 ResultRecord ReadResult(const Query& q) {
   ResultRecord r;
