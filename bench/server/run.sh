@@ -5,6 +5,8 @@
 #
 #   bench/server/run.sh                       (DURATION=10s CONNECTIONS=32 THREADS=2)
 #   DURATION=30s CONNECTIONS=64 bench/server/run.sh
+#   BACKEND=postgres bench/server/run.sh      the catalogue on a throw-away PostgreSQL server
+#                                             (tests/support/postgres_test_server.sh), not SQLite
 #
 # Needs build/bin/fabric-server (cmake --build build), wrk, nginx (nginx-light) and curl.
 set -euo pipefail
@@ -12,6 +14,8 @@ cd "$(dirname "$0")/../.."
 duration=${DURATION:-10s}
 connections=${CONNECTIONS:-32}
 threads=${THREADS:-2}
+backend=${BACKEND:-sqlite}
+case "$backend" in sqlite | postgres) ;; *) echo "run.sh: BACKEND must be sqlite or postgres"; exit 2 ;; esac
 bin=build/bin/fabric-server
 # the benchmark's own tools stay out of the main set-up: install them here when missing
 if ! command -v wrk > /dev/null || ! command -v nginx > /dev/null || ! command -v curl > /dev/null; then
@@ -29,18 +33,24 @@ nginx_pid=""
 cleanup() {
   [ -n "$server_pid" ] && kill "$server_pid" 2> /dev/null && wait "$server_pid" 2> /dev/null || true
   [ -n "$nginx_pid" ] && kill "$nginx_pid" 2> /dev/null && wait "$nginx_pid" 2> /dev/null || true
+  [ "$backend" = postgres ] && tests/support/postgres_test_server.sh stop "$work/postgres-conninfo" > /dev/null || true
   [ "$keep_dir" = "$work" ] || rm -rf "$work"
 }
 trap cleanup EXIT
 free_port() { python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
 
 # fabric-server on a throw-away seeded database
-"$bin" --db "$work/catalog.db" --listen 127.0.0.1:0 --threads 2 > "$work/server.out" 2> "$work/server.err" &
+db="$work/catalog.db"
+if [ "$backend" = postgres ]; then
+  tests/support/postgres_test_server.sh start "$work/postgres-conninfo" > /dev/null
+  db=$(cat "$work/postgres-conninfo")
+fi
+"$bin" --db "$db" --listen 127.0.0.1:0 --threads 2 > "$work/server.out" 2> "$work/server.err" &
 server_pid=$!
 for _ in $(seq 100); do grep -q "listening on" "$work/server.out" 2> /dev/null && break; sleep 0.1; done
 port=$(sed -n 's/.*127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/server.out")
 [ -n "$port" ] || { echo "run.sh: fabric-server did not start"; cat "$work/server.err"; exit 1; }
-token=$("$bin" token create --role designer --db "$work/catalog.db" 2> /dev/null)
+token=$("$bin" token create --role designer --db "$db" 2> /dev/null)
 id=$(curl -sf -X POST -H "Authorization: Bearer $token" -H 'Content-Type: application/json' \
   --data @bench/server/fixture-fabric.json "http://127.0.0.1:$port/api/v1/fabrics" |
   python3 -c 'import json, sys; print(json.load(sys.stdin)["id"])')
@@ -84,7 +94,7 @@ bench() {  # name url
   printf '| %s | %s | %s | %s |\n' "$1" "$rps" "$p99" "${errors:-none}"
 }
 
-echo "wrk -t$threads -c$connections -d$duration --latency, loopback, $(nproc) CPUs, $(date -u +%Y-%m-%dT%H:%MZ)"
+echo "wrk -t$threads -c$connections -d$duration --latency, loopback, $(nproc) CPUs, $(date -u +%Y-%m-%dT%H:%MZ), catalogue on $backend"
 echo "list: $(wc -c < "$work/www/fabrics.json") bytes, material: $(wc -c < "$work/www/material.json") bytes"
 echo
 echo "| endpoint | requests/s | p99 latency | errors |"

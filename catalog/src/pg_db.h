@@ -22,6 +22,8 @@ class PgError : public std::runtime_error {
   const std::string& sqlstate() const { return sqlstate_; }
   // class 23: a unique key, a foreign key, a check or one of the immutability triggers
   bool IsConstraint() const { return sqlstate_.rfind("23", 0) == 0; }
+  // the connection is gone: class 08, or the server shutting this session down (57P01-57P03)
+  bool IsConnectionLost() const { return sqlstate_.rfind("08", 0) == 0 || sqlstate_.rfind("57P0", 0) == 0; }
 
  private:
   std::string sqlstate_;

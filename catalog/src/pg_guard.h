@@ -20,4 +20,19 @@ Outcome<T> Guard(F&& body) {
   }
 }
 
+// Guard for a call that only reads: one that met a connection the server had closed runs once
+// more, on a connection the pool reopens. (A change is not run again: its COMMIT may have
+// reached the server before the connection went.)
+template <typename T, typename F>
+Outcome<T> GuardRead(F&& body) {
+  return Guard<T>([&] {
+    try {
+      return body();
+    } catch (const PgError& e) {
+      if (!e.IsConnectionLost()) throw;
+    }
+    return body();
+  });
+}
+
 }  // namespace fabric::catalog::pg

@@ -157,7 +157,7 @@ Outcome<FabricVersion> PostgresStore::AddVersion(const std::string& fabric_id, c
 }
 
 Outcome<FabricVersion> PostgresStore::GetFabric(const std::string& fabric_id, std::optional<int> version) {
-  return Guard<FabricVersion>([&] {
+  return GuardRead<FabricVersion>([&] {
     Lease conn(*this);
     Params p;
     p.Add(fabric_id);
@@ -179,7 +179,7 @@ Outcome<FabricVersion> PostgresStore::GetFabric(const std::string& fabric_id, st
 }
 
 Outcome<std::vector<FabricVersion>> PostgresStore::ListVersions(const std::string& fabric_id) {
-  return Guard<std::vector<FabricVersion>>([&] {
+  return GuardRead<std::vector<FabricVersion>>([&] {
     Lease conn(*this);
     const Rows rows = (*conn).Exec(
         std::string("SELECT ") + kVersionColumns + " FROM fabric_versions v WHERE v.fabric_id = $1 ORDER BY v.version",
@@ -192,7 +192,7 @@ Outcome<std::vector<FabricVersion>> PostgresStore::ListVersions(const std::strin
 }
 
 Outcome<FabricPage> PostgresStore::ListFabrics(const FabricQuery& query) {
-  return Guard<FabricPage>([&] {
+  return GuardRead<FabricPage>([&] {
     // the SQL is assembled from fixed fragments only; every user value is a parameter
     std::string where = " WHERE 1 = 1";
     Params p;
@@ -253,14 +253,14 @@ Outcome<FabricPage> PostgresStore::ListFabrics(const FabricQuery& query) {
 }
 
 Outcome<int> PostgresStore::CountFabrics() {
-  return Guard<int>([&] {
+  return GuardRead<int>([&] {
     Lease conn(*this);
     return Outcome<int>::Ok(static_cast<int>((*conn).Exec("SELECT count(*) FROM fabrics").Int(0, 0)));
   });
 }
 
 Outcome<std::int64_t> PostgresStore::CatalogGeneration() {
-  return Guard<std::int64_t>([&] {
+  return GuardRead<std::int64_t>([&] {
     Lease conn(*this);
     const Rows rows = (*conn).Exec("SELECT value FROM catalog_generation WHERE id = 1");
     if (rows.empty()) throw PgError("catalog_generation is empty", "XX001");
@@ -269,7 +269,7 @@ Outcome<std::int64_t> PostgresStore::CatalogGeneration() {
 }
 
 Outcome<bool> PostgresStore::Ping() {
-  return Guard<bool>([&] {
+  return GuardRead<bool>([&] {
     Lease conn(*this);
     return Outcome<bool>::Ok((*conn).Exec("SELECT 1").Int(0, 0) == 1);
   });

@@ -76,7 +76,7 @@ Outcome<SessionRecord> PostgresStore::CreateSession(const SessionRecord& session
 }
 
 Outcome<SessionRecord> PostgresStore::GetSession(const std::string& id) {
-  return Guard<SessionRecord>([&] {
+  return GuardRead<SessionRecord>([&] {
     Lease conn(*this);
     auto s = FindSession(*conn, id, false);
     if (!s) return Outcome<SessionRecord>::Fail(StoreCode::kNotFound, "no session " + id);
@@ -155,7 +155,7 @@ Outcome<PutResultKind> PostgresStore::PutResult(const ResultRecord& result) {
 }
 
 Outcome<ResultRecord> PostgresStore::GetResult(const std::string& session_id) {
-  return Guard<ResultRecord>([&] {
+  return GuardRead<ResultRecord>([&] {
     Lease conn(*this);
     const Rows rows = (*conn).Exec(
         std::string("SELECT ") + kResultColumns + " FROM session_results r WHERE r.session_id = $1",
@@ -166,7 +166,7 @@ Outcome<ResultRecord> PostgresStore::GetResult(const std::string& session_id) {
 }
 
 Outcome<std::vector<ResultRecord>> PostgresStore::ListResultsForFabric(const std::string& fabric_id) {
-  return Guard<std::vector<ResultRecord>>([&] {
+  return GuardRead<std::vector<ResultRecord>>([&] {
     Lease conn(*this);
     const Rows rows = (*conn).Exec(std::string("SELECT ") + kResultColumns +
                                        " FROM session_results r JOIN sessions s ON s.id = r.session_id "
@@ -193,7 +193,7 @@ Outcome<TokenRecord> PostgresStore::CreateToken(const std::string& sha256_hex, c
 }
 
 Outcome<TokenRecord> PostgresStore::FindToken(const std::string& sha256_hex) {
-  return Guard<TokenRecord>([&] {
+  return GuardRead<TokenRecord>([&] {
     Lease conn(*this);
     const Rows rows =
         (*conn).Exec("SELECT id, role, label, created_at FROM tokens WHERE sha256 = $1", Params().Add(sha256_hex));

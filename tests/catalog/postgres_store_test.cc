@@ -136,21 +136,30 @@ TEST_F(PostgresStoreTest, AConnectionTheServerClosedIsReopened) {
   ASSERT_NE(store, nullptr);
   ASSERT_TRUE(store->Ping().ok());
   // the server ends every connection of this test's store (an administrator, a failover)
-  ASSERT_TRUE(backend_->RawExec("SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE pid <> pg_backend_pid() "
-                                "AND application_name = '" + backend_->schema().schema() + "'",
-                                nullptr));
-  // a call may meet the dead connection once and fail cleanly; the next ones reconnect
-  int failures = 0;
+  auto end_connections = [&] {
+    std::string error;
+    ASSERT_TRUE(backend_->RawExec(
+        "DO $$ BEGIN IF (SELECT count(*) FILTER (WHERE pg_terminate_backend(pid)) FROM pg_stat_activity "
+        "WHERE pid <> pg_backend_pid() AND application_name = '" + backend_->schema().schema() +
+            "') = 0 THEN RAISE EXCEPTION 'no connection of the store was ended'; END IF; END $$",
+        &error))
+        << error;
+  };
+  end_connections();
+  // a read that meets a closed connection runs again on a reopened one
   for (int i = 0; i < 8; ++i) {
     const auto ping = store->Ping();
-    if (!ping.ok()) {
-      ++failures;
-      EXPECT_EQ(ping.code, StoreCode::kUnavailable) << ping.message;
-    }
+    EXPECT_TRUE(ping.ok()) << ping.message;
+    EXPECT_EQ(*store->CountFabrics().value, 0);
   }
-  EXPECT_LE(failures, 4) << "each of the four pooled connections fails at most once";
-  EXPECT_TRUE(store->Ping().ok());
-  EXPECT_TRUE(store->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false).ok());
+  end_connections();
+  // a change is not run twice: it may fail once, cleanly, and the next one goes through
+  const auto first = store->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
+  if (!first.ok()) {
+    EXPECT_EQ(first.code, StoreCode::kUnavailable) << first.message;
+  }
+  EXPECT_TRUE(store->CreateFabric(testing::CompleteKesFabric(), "alice", "y", false).ok());
+  EXPECT_EQ(*store->CountFabrics().value, first.ok() ? 2 : 1);
 }
 
 TEST(PostgresConninfo, TellsPostgresFromSqlitePaths) {
