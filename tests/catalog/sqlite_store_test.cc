@@ -8,7 +8,6 @@
 #include <sqlite3.h>
 
 #include "store_backend.h"
-#include "test_fabrics.h"
 
 namespace fabric::catalog {
 namespace testing {

@@ -1,6 +1,5 @@
 // The contract of catalog::Store, the same for every backend: each test binary links these
 // tests with its own MakeTestBackend (sqlite_store_test.cc, postgres_store_test.cc).
-#include <algorithm>
 #include <cctype>
 #include <thread>
 
