@@ -15,6 +15,10 @@ std::string ConnectionMessage(PGconn* conn) {
 // a lost connection has no SQLSTATE from the server: class 08 (connection exception)
 constexpr const char* kConnectionFailure = "08006";
 
+// each session's settings: the catalogue's text is UTF-8 JSON and ISO timestamps; the server's
+// notices are not ours to print
+constexpr const char* kSessionSettings = "SET client_encoding = 'UTF8'; SET client_min_messages = warning";
+
 }  // namespace
 
 Params& Params::Add(const std::string& text) {
@@ -52,6 +56,9 @@ std::int64_t Rows::Int(int row, int column) const {
   return v;
 }
 
+std::string Row::Text(int column) const { return rows_.Text(row_, column); }
+std::int64_t Row::Int(int column) const { return rows_.Int(row_, column); }
+
 std::int64_t Rows::Affected() const {
   const char* n = PQcmdTuples(result_.get());
   return n && *n ? std::strtoll(n, nullptr, 10) : 0;
@@ -66,8 +73,7 @@ std::unique_ptr<Connection> Connection::Open(const std::string& conninfo) {
     throw PgError("postgresql: cannot connect: " + m, kConnectionFailure);
   }
   auto c = std::unique_ptr<Connection>(new Connection(conn, conninfo));
-  // the catalogue's text is UTF-8 JSON and ISO timestamps; its notices are not ours to print
-  c->ExecScript("SET client_encoding = 'UTF8'; SET client_min_messages = warning");
+  c->ExecScript(kSessionSettings);
   return c;
 }
 
@@ -80,7 +86,7 @@ void Connection::EnsureConnected() {
   if (PQstatus(conn_) != CONNECTION_OK) {
     throw PgError("postgresql: connection lost: " + ConnectionMessage(conn_), kConnectionFailure);
   }
-  ExecScript("SET client_encoding = 'UTF8'; SET client_min_messages = warning");
+  ExecScript(kSessionSettings);
 }
 
 Rows Connection::Check(PGresult* result) {

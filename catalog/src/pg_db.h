@@ -45,6 +45,20 @@ class Params {
   std::vector<std::optional<std::string>> values_;
 };
 
+class Rows;
+
+// One row of a result, read by column (the shape store_sql.h's readers take).
+class Row {
+ public:
+  Row(const Rows& rows, int row) : rows_(rows), row_(row) {}
+  std::string Text(int column) const;
+  std::int64_t Int(int column) const;
+
+ private:
+  const Rows& rows_;
+  int row_;
+};
+
 // The rows of one statement's result.
 class Rows {
  public:
@@ -54,6 +68,7 @@ class Rows {
   std::string Text(int row, int column) const;
   std::int64_t Int(int row, int column) const;
   bool Null(int row, int column) const { return PQgetisnull(result_.get(), row, column) != 0; }
+  Row at(int row) const { return Row(*this, row); }
   // rows an INSERT, UPDATE or DELETE touched
   std::int64_t Affected() const;
 

@@ -35,18 +35,7 @@ namespace {
 
 using store_sql::ContainsPattern;
 using store_sql::kVersionColumns;
-
-FabricVersion ReadVersion(const Rows& rows, int row) {
-  FabricVersion v;
-  v.fabric_id = rows.Text(row, 0);
-  v.version = static_cast<int>(rows.Int(row, 1));
-  v.created_at = rows.Text(row, 2);
-  v.uploaded_by = rows.Text(row, 3);
-  auto spec = FabricSpecFromJson(nlohmann::json::parse(rows.Text(row, 4)));
-  if (!spec) throw PgError("stored fabric " + v.fabric_id + " is unreadable: " + spec.error(), "XX001");
-  v.spec = std::move(spec.value());
-  return v;
-}
+using store_sql::ReadVersion;
 
 void InsertVersion(Connection& conn, const FabricVersion& v) {
   conn.Exec(
@@ -62,16 +51,12 @@ void InsertVersion(Connection& conn, const FabricVersion& v) {
           .Add(v.spec.weave)
           .Add(ToString(v.spec.measurement))
           .Add(FabricSpecToJson(v.spec).dump()));
-  for (const auto& info : KesQuantities()) {
-    const KesValue& kv = v.spec.kes[info.quantity];
-    for (Direction d : {Direction::kWarp, Direction::kWeft, Direction::kValue}) {
-      if (!kv.at(d)) continue;
-      conn.Exec(
-          "INSERT INTO kes_values (fabric_id, version, quantity, direction, value, origin) "
-          "VALUES ($1, $2, $3, $4, $5, $6)",
-          Params().Add(v.fabric_id).Add(v.version).Add(info.key).Add(ToString(d)).Add(*kv.at(d)).Add(ToString(kv.origin)));
-    }
-  }
+  store_sql::ForEachKesReading(v.spec, [&](const char* key, const char* direction, double value, const char* origin) {
+    conn.Exec(
+        "INSERT INTO kes_values (fabric_id, version, quantity, direction, value, origin) "
+        "VALUES ($1, $2, $3, $4, $5, $6)",
+        Params().Add(v.fabric_id).Add(v.version).Add(key).Add(direction).Add(value).Add(origin));
+  });
 }
 
 }  // namespace
@@ -174,7 +159,7 @@ Outcome<FabricVersion> PostgresStore::GetFabric(const std::string& fabric_id, st
       return Outcome<FabricVersion>::Fail(
           StoreCode::kNotFound, "no fabric " + fabric_id + (version ? " version " + std::to_string(*version) : ""));
     }
-    return Outcome<FabricVersion>::Ok(ReadVersion(rows, 0));
+    return Outcome<FabricVersion>::Ok(ReadVersion(rows.at(0)));
   });
 }
 
@@ -185,7 +170,7 @@ Outcome<std::vector<FabricVersion>> PostgresStore::ListVersions(const std::strin
         std::string("SELECT ") + kVersionColumns + " FROM fabric_versions v WHERE v.fabric_id = $1 ORDER BY v.version",
         Params().Add(fabric_id));
     std::vector<FabricVersion> out;
-    for (int i = 0; i < rows.size(); ++i) out.push_back(ReadVersion(rows, i));
+    for (int i = 0; i < rows.size(); ++i) out.push_back(ReadVersion(rows.at(i)));
     if (out.empty()) return Outcome<std::vector<FabricVersion>>::Fail(StoreCode::kNotFound, "no fabric " + fabric_id);
     return Outcome<std::vector<FabricVersion>>::Ok(std::move(out));
   });
@@ -246,7 +231,7 @@ Outcome<FabricPage> PostgresStore::ListFabrics(const FabricQuery& query) {
     FabricPage page;
     page.total = static_cast<int>((*conn).Exec(count_sql, p, fixed).Int(0, 0));
     const Rows rows = (*conn).Exec(page_sql, page_params, fixed);
-    for (int i = 0; i < rows.size(); ++i) page.items.push_back(ReadVersion(rows, i));
+    for (int i = 0; i < rows.size(); ++i) page.items.push_back(ReadVersion(rows.at(i)));
     snapshot.Commit();
     return Outcome<FabricPage>::Ok(std::move(page));
   });

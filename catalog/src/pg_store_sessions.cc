@@ -9,26 +9,8 @@ namespace {
 
 using store_sql::kResultColumns;
 using store_sql::kSessionColumns;
-
-SessionState StateFromString(const std::string& s) {
-  if (auto state = store_sql::SessionStateFromString(s)) return *state;
-  throw PgError("stored session state '" + s + "' is unknown", "XX001");
-}
-
-SessionRecord ReadSession(const Rows& rows, int row) {
-  SessionRecord s;
-  s.id = rows.Text(row, 0);
-  s.fabric_id = rows.Text(row, 1);
-  s.fabric_version = static_cast<int>(rows.Int(row, 2));
-  s.kind = rows.Text(row, 3) == "haptic" ? SessionKind::kHaptic : SessionKind::kHeadless;
-  s.probe = rows.Text(row, 4);
-  s.state = StateFromString(rows.Text(row, 5));
-  s.created_at = rows.Text(row, 6);
-  s.updated_at = rows.Text(row, 7);
-  s.created_by = rows.Int(row, 8);
-  s.error = rows.Text(row, 9);
-  return s;
-}
+using store_sql::ReadResult;
+using store_sql::ReadSession;
 
 // `lock`: FOR UPDATE, so that a change that reads the session first holds it until it commits
 std::optional<SessionRecord> FindSession(Connection& conn, const std::string& id, bool lock) {
@@ -36,18 +18,7 @@ std::optional<SessionRecord> FindSession(Connection& conn, const std::string& id
                                   (lock ? " FOR UPDATE" : ""),
                               Params().Add(id));
   if (rows.empty()) return std::nullopt;
-  return ReadSession(rows, 0);
-}
-
-ResultRecord ReadResult(const Rows& rows, int row) {
-  ResultRecord r;
-  r.session_id = rows.Text(row, 0);
-  r.idempotency_key = rows.Text(row, 1);
-  r.body_sha256 = rows.Text(row, 2);
-  r.result = nlohmann::json::parse(rows.Text(row, 3));
-  r.created_at = rows.Text(row, 4);
-  r.uploaded_by = rows.Int(row, 5);
-  return r;
+  return ReadSession(rows.at(0));
 }
 
 }  // namespace
@@ -161,7 +132,7 @@ Outcome<ResultRecord> PostgresStore::GetResult(const std::string& session_id) {
         std::string("SELECT ") + kResultColumns + " FROM session_results r WHERE r.session_id = $1",
         Params().Add(session_id));
     if (rows.empty()) return Outcome<ResultRecord>::Fail(StoreCode::kNotFound, "no result for session " + session_id);
-    return Outcome<ResultRecord>::Ok(ReadResult(rows, 0));
+    return Outcome<ResultRecord>::Ok(ReadResult(rows.at(0)));
   });
 }
 
@@ -174,7 +145,7 @@ Outcome<std::vector<ResultRecord>> PostgresStore::ListResultsForFabric(const std
                                        "r.session_id COLLATE \"C\"",
                                    Params().Add(fabric_id));
     std::vector<ResultRecord> out;
-    for (int i = 0; i < rows.size(); ++i) out.push_back(ReadResult(rows, i));
+    for (int i = 0; i < rows.size(); ++i) out.push_back(ReadResult(rows.at(i)));
     return Outcome<std::vector<ResultRecord>>::Ok(std::move(out));
   });
 }

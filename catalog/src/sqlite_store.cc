@@ -23,18 +23,7 @@ namespace {
 
 using store_sql::ContainsPattern;
 using store_sql::kVersionColumns;
-
-FabricVersion ReadVersion(const Query& q) {
-  FabricVersion v;
-  v.fabric_id = q.Text(0);
-  v.version = static_cast<int>(q.Int(1));
-  v.created_at = q.Text(2);
-  v.uploaded_by = q.Text(3);
-  auto spec = FabricSpecFromJson(nlohmann::json::parse(q.Text(4)));
-  if (!spec) throw SqliteError("stored fabric " + v.fabric_id + " is unreadable: " + spec.error(), SQLITE_CORRUPT);
-  v.spec = std::move(spec.value());
-  return v;
-}
+using store_sql::ReadVersion;
 
 }  // namespace
 
@@ -72,19 +61,15 @@ void SqliteStore::InsertVersion(Connection& conn, const FabricVersion& v) {
       .Bind(8, std::string(ToString(v.spec.measurement)))
       .Bind(9, FabricSpecToJson(v.spec).dump())
       .Run();
-  for (const auto& info : KesQuantities()) {
-    const KesValue& kv = v.spec.kes[info.quantity];
-    for (Direction d : {Direction::kWarp, Direction::kWeft, Direction::kValue}) {
-      if (!kv.at(d)) continue;
-      Query(conn,
-            "INSERT INTO kes_values (fabric_id, version, quantity, direction, value, origin) "
-            "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
-          .Bind(1, v.fabric_id).Bind(2, v.version).Bind(3, std::string(info.key))
-          .Bind(4, std::string(ToString(d))).Bind(5, *kv.at(d))
-          .Bind(6, std::string(ToString(kv.origin)))
-          .Run();
-    }
-  }
+  store_sql::ForEachKesReading(v.spec, [&](const char* key, const char* direction, double value, const char* origin) {
+    Query(conn,
+          "INSERT INTO kes_values (fabric_id, version, quantity, direction, value, origin) "
+          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+        .Bind(1, v.fabric_id).Bind(2, v.version).Bind(3, std::string(key))
+        .Bind(4, std::string(direction)).Bind(5, value)
+        .Bind(6, std::string(origin))
+        .Run();
+  });
 }
 
 Outcome<FabricVersion> SqliteStore::CreateFabric(const FabricSpec& spec, const std::string& uploaded_by,

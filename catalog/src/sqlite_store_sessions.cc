@@ -25,43 +25,14 @@ namespace {
 
 using store_sql::kResultColumns;
 using store_sql::kSessionColumns;
-
-SessionState StateFromString(const std::string& s) {
-  if (auto state = store_sql::SessionStateFromString(s)) return *state;
-  throw SqliteError("stored session state '" + s + "' is unknown", SQLITE_CORRUPT);
-}
-
-SessionRecord ReadSession(const Query& q) {
-  SessionRecord s;
-  s.id = q.Text(0);
-  s.fabric_id = q.Text(1);
-  s.fabric_version = static_cast<int>(q.Int(2));
-  s.kind = q.Text(3) == "haptic" ? SessionKind::kHaptic : SessionKind::kHeadless;
-  s.probe = q.Text(4);
-  s.state = StateFromString(q.Text(5));
-  s.created_at = q.Text(6);
-  s.updated_at = q.Text(7);
-  s.created_by = q.Int(8);
-  s.error = q.Text(9);
-  return s;
-}
+using store_sql::ReadResult;
+using store_sql::ReadSession;
 
 std::optional<SessionRecord> FindSession(Connection& conn, const std::string& id) {
   Query q(conn, std::string("SELECT ") + kSessionColumns + " FROM sessions WHERE id = ?1");
   q.Bind(1, id);
   if (!q.Step()) return std::nullopt;
   return ReadSession(q);
-}
-
-ResultRecord ReadResult(const Query& q) {
-  ResultRecord r;
-  r.session_id = q.Text(0);
-  r.idempotency_key = q.Text(1);
-  r.body_sha256 = q.Text(2);
-  r.result = nlohmann::json::parse(q.Text(3));
-  r.created_at = q.Text(4);
-  r.uploaded_by = q.Int(5);
-  return r;
 }
 
 }  // namespace

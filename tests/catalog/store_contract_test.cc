@@ -30,6 +30,16 @@ class StoreContract : public ::testing::Test {
     ASSERT_TRUE(s) << s.error();
     store_ = std::move(s.value());
   }
+  // a new fabric's session record (not yet stored), made by a new token
+  SessionRecord SessionOfNewFabric(int version = 1) {
+    auto f = store_->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
+    EXPECT_TRUE(f.ok()) << f.message;
+    SessionRecord s;
+    s.fabric_id = f.ok() ? f.value->fabric_id : "";
+    s.fabric_version = version;
+    s.created_by = Token();
+    return s;
+  }
   std::int64_t Token() {
     auto t = store_->CreateToken("hash-" + std::to_string(next_token_++), "designer", "test");
     EXPECT_TRUE(t.ok()) << t.message;
@@ -156,11 +166,7 @@ TEST_F(StoreContract, InjectionStringsAreDataNotSql) {
 }
 
 TEST_F(StoreContract, ResultsUploadOnceWithIdempotencyKey) {
-  auto f = store_->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
-  SessionRecord s;
-  s.fabric_id = f.value->fabric_id;
-  s.fabric_version = 1;
-  s.created_by = Token();
+  const SessionRecord s = SessionOfNewFabric();
   auto created = store_->CreateSession(s);
   ASSERT_TRUE(created.ok()) << created.message;
   ResultRecord r{created.value->id, "key-1", "abc", {{"x", 1}}, "", s.created_by};
@@ -178,23 +184,15 @@ TEST_F(StoreContract, ResultsUploadOnceWithIdempotencyKey) {
 }
 
 TEST_F(StoreContract, SessionForMissingVersionIsRefusedByForeignKey) {
-  auto f = store_->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
-  SessionRecord s;
-  s.fabric_id = f.value->fabric_id;
-  s.fabric_version = 7;
-  s.created_by = Token();
+  const SessionRecord s = SessionOfNewFabric(7);
   EXPECT_EQ(store_->CreateSession(s).code, StoreCode::kConflict);
 }
 
 TEST_F(StoreContract, InterruptedHeadlessSessionsAreFailedOnRestart) {
-  auto f = store_->CreateFabric(testing::CompleteKesFabric(), "alice", "x", false);
-  SessionRecord s;
-  s.fabric_id = f.value->fabric_id;
-  s.fabric_version = 1;
+  SessionRecord s = SessionOfNewFabric();
   s.kind = SessionKind::kHeadless;
   s.probe = "press";
   s.state = SessionState::kRunning;
-  s.created_by = Token();
   auto created = store_->CreateSession(s);
   Reopen();
   EXPECT_EQ(*store_->FailInterruptedSessions("restart").value, 1);
