@@ -152,7 +152,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo
   targets
   echo
-  echo "Where the misses come from, measured and written up in [architecture-notes.md](architecture-notes.md) (the rows on the SSOR preconditioner and on the PCG's start): the 32² tail is the few steps after each contact event (the fingertip catching or letting go of a vertex), which take 20-28 PCG iterations from a start a third to half as poor as none, and no start correction tried removes them (local, coarse and recycled-Krylov starts, each solved exactly); at 64² and 128² the step is the PCG's iteration count, which a smoothed-aggregation V-cycle halves at every size, at about 2.4 times an SSOR iteration's cost (timed on a probe)."
+  echo "Where the misses come from, measured and written up in [architecture-notes.md](architecture-notes.md) (the rows on the SSOR preconditioner and on the PCG's start): the 32² tail is the few steps after each contact event (the fingertip catching or letting go of a vertex), which take 20-28 PCG iterations from a start a third to half as poor as none, and no start correction tried removes them (local, coarse and recycled-Krylov starts, each solved exactly); at 64² and 128² the step is the PCG's iteration count, which a smoothed-aggregation V-cycle halves at every size, at 2.4-2.5 times an SSOR iteration's cost (timed on a probe)."
   echo
   for mode in scaling trimming peers accuracy stability work; do
     case $mode in
