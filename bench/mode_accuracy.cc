@@ -7,7 +7,8 @@
 //   contact   a fingertip pressed 10 mm into a cloth pinned on four edges against a fine, tightly
 //             converged PCG run (the force on the finger, mean over the last 50 ms);
 //   stroke    the figure-8 fingertip stroking a 32² cloth against the same run solved at
-//             tolerance 1e-9 (the force on the finger over the stroke): the tolerance alone.
+//             tolerance 1e-9 (the force on the finger over the stroke): the tolerance alone,
+//             and the real-time cap on the PCG's iterations a step.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,7 +43,8 @@ const char* const kAccuracyHelp =
     "              dt 0.5 ms;\n"
     "    stroke:   the figure-8 scene at 32², the force on the fingertip while it strokes\n"
     "              (0.5-1.5 s), RMS difference from the same run at tolerance 1e-9, relative to\n"
-    "              the RMS force.\n"
+    "              the RMS force; swept over the tolerance and, at tolerance 1e-3, over the cap\n"
+    "              on the PCG's iterations a step (a real-time budget; 100 elsewhere).\n"
     "  Settings whose median step is under 1 ms with dt <= 1 ms (the 1 kHz budget) are marked.\n"
     "  --quick: shorter runs, fewer settings, coarser references. Writes accuracy.csv,\n"
     "  accuracy_<case>.svg, accuracy.md; exits 1 when a setting's error could not be measured.\n";
@@ -52,15 +54,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Setting {
-  std::string sweep;  // "mesh", "dt", "tolerance"
+  std::string sweep;  // "mesh", "dt", "tolerance", "cap"
   int n;              // resolution (the case says what it means)
   double dt, tol;
+  int cap = 0;        // PCG iterations a step at most; 0: the case's own (its table says which)
 };
 
 struct Outcome {
   double error = std::nan("");
   long steps = 0;
-  double wall_s = 0, sim_s = 0, step_median_us = 0, step_p99_us = 0, iterations_mean = 0;
+  double wall_s = 0, sim_s = 0, step_median_us = 0, step_p99_us = 0, step_p999_us = 0, iterations_mean = 0;
+  int iterations_max = 0;
   long not_converged = 0, rejected = 0, energy_corrected = 0;
 };
 
@@ -90,7 +94,10 @@ Outcome Simulate(const sim::Model& model, double duration, const std::function<v
   o.sim_s = state.time;
   o.step_median_us = t.median;
   o.step_p99_us = t.p99;
-  o.iterations_mean = Summarise(its).mean;
+  o.step_p999_us = t.p999;
+  const TimeStats it = Summarise(its);
+  o.iterations_mean = it.mean;
+  o.iterations_max = static_cast<int>(it.max);
   if (final_state) *final_state = std::move(state);
   return o;
 }
@@ -107,6 +114,7 @@ void UseReferenceSolver(sim::SceneSpec& spec) {
 
 struct Case {
   std::string name, title, error_label, resolution_label, reference;
+  int cap = 100;  // the PCG's iterations a step at most, where a setting does not say
   std::vector<Setting> settings;
   // runs one setting; returns the outcome with its error filled in
   std::function<Outcome(const Setting&)> run;
@@ -146,6 +154,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     const Catenary exact = Irvine(0.20, 500.0 * 0.05, 0.2 * 9.81 * 0.05);
     Case c;
     c.name = "catenary";
+    c.cap = 2000;  // CatenaryStrip's
     c.title = "Catenary strip: sag error against Irvine's closed form";
     c.error_label = "relative sag error";
     c.resolution_label = "vertices along the span";
@@ -222,6 +231,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     const double duration = q ? 0.3 : 2.0, length = 0.041, b = 1.5e-5, w = 0.2 * 9.81;
     Case c;
     c.name = "bending";
+    c.cap = 2000;  // Cantilever's
     c.title = "Heavy-elastica cantilever: tip error against the shooting solution";
     c.error_label = "tip position error / free length";
     c.resolution_label = "vertices along the strip";
@@ -320,6 +330,10 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
                   Fixed(begin, 1) + "-" + Fixed(end, 1) + " s of the stroke";
     for (double tol : q ? std::vector<double>{1e-1, 1e-3} : std::vector<double>{1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4})
       c.settings.push_back({"tolerance", n0, 1e-3, tol});
+    // the real-time budget: the steps after a contact event take 20-28 iterations to 1e-3 (the
+    // tail), the others 3-8; what stopping those few early costs the force the user feels
+    for (int cap : q ? std::vector<int>{8} : std::vector<int>{6, 8, 10, 12, 16, 20})
+      c.settings.push_back({"cap", n0, 1e-3, 1e-3, cap});
     c.prepare = [=]() {
       sim::SceneSpec spec = FigureEightCloth(n0, 1e-3, 1e-9, true, 20000);
       spec.solver.velocity_tolerance = 1e-12;
@@ -329,7 +343,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       *reference = forces(*model, &o);
     };
     c.run = [=](const Setting& s) {
-      auto model = Build(FigureEightCloth(n0, s.dt, s.tol, true));  // the real-time cap, 100
+      auto model = Build(FigureEightCloth(n0, s.dt, s.tol, true, s.cap > 0 ? s.cap : 100));
       if (!model || reference->empty()) return Outcome{};
       Outcome o;
       const std::vector<Eigen::Vector3d> f = forces(*model, &o);
@@ -349,8 +363,9 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
   Progress bar("accuracy", total, options.progress);
   long done = 0;
   int unmeasured = 0;  // settings whose error came out NaN: the mode fails
-  CsvWriter csv({"case", "sweep", "resolution", "dt_ms", "tolerance", "steps", "sim_time_s", "wall_s",
-                 "wall_per_sim_second_s", "step_median_us", "step_p99_us", "pcg_iterations_mean", "not_converged",
+  CsvWriter csv({"case", "sweep", "resolution", "dt_ms", "tolerance", "max_iterations", "steps", "sim_time_s",
+                 "wall_s", "wall_per_sim_second_s", "step_median_us", "step_p99_us", "step_p999_us",
+                 "pcg_iterations_mean", "pcg_iterations_max", "not_converged",
                  "rejected", "energy_corrected", "error", "error_unit", "within_1khz_budget", "reference"});
   std::string md;
   for (Case& c : cases) {
@@ -364,13 +379,16 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       ++done;
     }
     std::map<std::string, Series> by_sweep;
-    std::string table = "| sweep | resolution | dt (ms) | tolerance | error | wall / sim. s | median step | PCG it. | "
-                        "1 kHz |\n|---|---|---|---|---|---|---|---|---|\n";
-    std::map<std::tuple<int, double, double>, Outcome> ran;  // the base setting is in every sweep: run it once
+    std::string table = "| sweep | resolution | dt (ms) | tolerance | PCG cap | error | wall / sim. s | median step | "
+                        "p99.9 step | PCG it. (mean, max) | not converged | 1 kHz |\n"
+                        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    // the base setting is in every sweep: run it once
+    std::map<std::tuple<int, double, double, int>, Outcome> ran;
     for (const Setting& s : c.settings) {
       bar.SetLabel(c.name + " " + s.sweep + " " + std::to_string(s.n));
       bar.Update(done++);
-      const auto key = std::make_tuple(s.n, s.dt, s.tol);
+      const int cap = s.cap > 0 ? s.cap : c.cap;
+      const auto key = std::make_tuple(s.n, s.dt, s.tol, cap);
       if (!ran.count(key)) ran[key] = c.run(s);
       const Outcome o = ran[key];
       if (!std::isfinite(o.error)) {
@@ -380,29 +398,35 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       }
       const double per_sim = o.sim_s > 0 ? o.wall_s / o.sim_s : std::nan("");
       const bool budget = o.step_median_us < 1000.0 && s.dt <= 1e-3 + 1e-12 && o.steps > 0;
-      csv.Row({c.name, s.sweep, std::to_string(s.n), CsvNumber(1e3 * s.dt), CsvNumber(s.tol), std::to_string(o.steps),
-               CsvNumber(o.sim_s), CsvNumber(o.wall_s), CsvNumber(per_sim), CsvNumber(o.step_median_us),
-               CsvNumber(o.step_p99_us), CsvNumber(o.iterations_mean), std::to_string(o.not_converged),
+      csv.Row({c.name, s.sweep, std::to_string(s.n), CsvNumber(1e3 * s.dt), CsvNumber(s.tol), std::to_string(cap),
+               std::to_string(o.steps), CsvNumber(o.sim_s), CsvNumber(o.wall_s), CsvNumber(per_sim),
+               CsvNumber(o.step_median_us), CsvNumber(o.step_p99_us), CsvNumber(o.step_p999_us),
+               CsvNumber(o.iterations_mean), std::to_string(o.iterations_max), std::to_string(o.not_converged),
                std::to_string(o.rejected), std::to_string(o.energy_corrected), CsvNumber(o.error), c.error_label, budget ? "yes" : "no", c.reference});
       Series& ser = by_sweep[s.sweep];
-      ser.name = s.sweep == "mesh" ? "mesh resolution" : s.sweep == "dt" ? "time step" : "PCG tolerance";
+      ser.name = s.sweep == "mesh"        ? "mesh resolution"
+                 : s.sweep == "dt"        ? "time step"
+                 : s.sweep == "tolerance" ? "PCG tolerance"
+                                          : "PCG iteration cap";
       ser.x.push_back(per_sim);
       ser.y.push_back(o.error);
       ser.highlight.push_back(budget);
       ser.labels.push_back(s.sweep == "mesh" ? std::to_string(s.n)
-                           : s.sweep == "dt" ? CsvNumber(1e3 * s.dt) + " ms"
-                                             : CsvNumber(s.tol));
+                           : s.sweep == "dt"        ? CsvNumber(1e3 * s.dt) + " ms"
+                           : s.sweep == "tolerance" ? CsvNumber(s.tol)
+                                                    : "cap " + std::to_string(cap));
       table += "| " + s.sweep + " | " + std::to_string(s.n) + " | " + CsvNumber(1e3 * s.dt) + " | " +
-               CsvNumber(s.tol) + " | " + CsvNumber(o.error) + " | " + Fixed(per_sim, 3) + " s | " +
-               Micros(o.step_median_us) + " | " + Fixed(o.iterations_mean, 1) + " | " + (budget ? "yes" : "no") +
-               " |\n";
+               CsvNumber(s.tol) + " | " + std::to_string(cap) + " | " + CsvNumber(o.error) + " | " +
+               Fixed(per_sim, 3) + " s | " + Micros(o.step_median_us) + " | " + Micros(o.step_p999_us) + " | " +
+               Fixed(o.iterations_mean, 1) + ", " + std::to_string(o.iterations_max) + " | " +
+               std::to_string(o.not_converged) + " | " + (budget ? "yes" : "no") + " |\n";
     }
     LinePlot plot;
     plot.title = c.title;
     plot.x_label = "wall time per simulated second (s)";
     plot.y_label = c.error_label;
     plot.log_x = plot.log_y = true;
-    for (const char* k : {"mesh", "dt", "tolerance"}) {
+    for (const char* k : {"mesh", "dt", "tolerance", "cap"}) {
       if (by_sweep.count(k)) plot.series.push_back(by_sweep[k]);
     }
     plot.lines = {{false, 1.0, "real time"}};
@@ -415,7 +439,8 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     const std::string base =
         base_n > 0 ? ". Base setting of the dt and tolerance sweeps: resolution " + std::to_string(base_n) +
                          ", dt 1 ms, tolerance 1e-4 (the mesh sweep uses dt 1 ms, tolerance 1e-4)"
-                   : ". Tolerance sweep only, resolution " + std::to_string(c.settings.front().n) + ", dt 1 ms";
+                   : "; all at " + std::to_string(c.settings.front().n) + ", dt 1 ms: the tolerance swept at a cap "
+                     "of " + std::to_string(c.cap) + " iterations a step, the cap at tolerance 1e-3";
     md += "### " + c.title + "\n\nReference: " + c.reference + ". Resolution: " + c.resolution_label + base +
           ".\n\n" + table +
           "\n![" + c.name + "](perf/accuracy_" + c.name + ".svg)\n\n";

@@ -13,11 +13,11 @@
 namespace fabric::bench {
 
 const char* const kScalingHelp =
-    "fabric-bench scaling [--quick] [--full] [--steps N] [--threads 1|2] [--tolerance T] [--per-step]\n"
-    "                     [--out DIR]\n"
+    "fabric-bench scaling [--quick] [--full] [--steps N] [--threads 1|2] [--tolerance T]\n"
+    "                     [--max-iterations N] [--per-step] [--out DIR]\n"
     "  Step time of the figure-8 scene (examples/figure8-press.json at 16², 32², 64², 128²: the\n"
     "  paper's cloth with bending and viscosity, edges x- and y- pinned, dt 1 ms, PCG tolerance T,\n"
-    "  default 1e-3) while its fingertip presses and strokes (t = 0.5 s to 2 s): median, p99,\n"
+    "  default 1e-3, at most N iterations a step, default 100) while its fingertip presses and strokes (t = 0.5 s to 2 s): median, p99,\n"
     "  p99.9 of every step timed alone, and the split into update / PCG / rest (medians of a\n"
     "  second, instrumented pass). --quick: 16² and 32², 300 steps. --steps N: timed steps per\n"
     "  size (default 1500, 1000 at 128²), after 500 untimed steps. --size N: that grid only.\n"
@@ -64,6 +64,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     ClothOptions co;
     co.n = n;
     co.tolerance = options.tolerance;
+    co.max_iterations = options.max_iterations;
     sim::SceneSpec spec = PaperCloth(co);
     if (Status s = ApplyThreads(spec.solver, options.threads); !s) {
       std::fprintf(stderr, "error: %s\n", s.error().c_str());
@@ -161,7 +162,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               "(density 0.2 kg/m², stretch 500/400/40 N/m, Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity "
               "2 ms/2 ms), edges x- and y- pinned, an 8 mm fingertip pressing 1 cm below the plane and stroking "
               "along the warp; steps timed from t = " + Fixed(warmup * 1e-3, 1) + " s (in contact), dt 1 ms, "
-              "PCG tolerance " + CsvNumber(options.tolerance) + ", at most 100 iterations, warm start. Threads: " + std::to_string(options.threads) +
+              "PCG tolerance " + CsvNumber(options.tolerance) + ", at most " + std::to_string(options.max_iterations) + " iterations, warm start. Threads: " + std::to_string(options.threads) +
               " (preconditioner: " + PreconditionerName() + ")." +
               " Each step is timed alone (steady_clock); the split comes from a second pass in which the step "
               "reads the clock at the end of its phases (sim::StepPhases: update = the contacts and "

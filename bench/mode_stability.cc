@@ -15,7 +15,8 @@
 namespace fabric::bench {
 
 const char* const kStabilityHelp =
-    "fabric-bench stability [--quick] [--steps N] [--threads 1|2] [--tolerance T] [--out DIR]\n"
+    "fabric-bench stability [--quick] [--steps N] [--threads 1|2] [--tolerance T]\n"
+    "                       [--max-iterations N] [--out DIR]\n"
     "  A 16² cloth (20 x 20 cm) swept over membrane stiffness 10..1e6 N/m, bending rigidity\n"
     "  1e-8..1e-3 N·m, density 0.05..0.5 kg/m², dt 0.25..5 ms, fingertip speeds up to 2 m/s, a\n"
     "  10 N pinch, and badly shaped meshes (sliver columns, near-zero areas, written as OBJ text,\n"
@@ -26,7 +27,8 @@ const char* const kStabilityHelp =
     "  flagged them (rejected steps, or steps its energy guard corrected: kEnergyGrowth).\n"
     "  Writes stability.csv, stability_k_dt.svg, stability_b_dt.svg, stability_iterations.svg,\n"
     "  stability.md. Exit code 3 when a non-finite number escaped an accepted step. --threads 2\n"
-    "  runs every cell on the two-thread step.\n";
+    "  runs every cell on the two-thread step. --max-iterations N: the PCG's cap a step (default\n"
+    "  100), but for the bad-mesh cells run converged (2000).\n";
 
 namespace {
 
@@ -134,6 +136,9 @@ int RunStability(const BenchOptions& options, const std::string& command) {
       std::fprintf(stderr, "error: %s\n", s.error().c_str());
       return 2;
     }
+    // the cells' real-time cap (100) becomes the one asked for; the bad-mesh cells that ask
+    // whether the mesh or the cap is at fault keep their 2000
+    if (c.spec.solver.max_iterations == 100) c.spec.solver.max_iterations = options.max_iterations;
     bar.SetLabel(c.group + " " + c.mesh);
     bar.Update(static_cast<long>(i));
     const Status valid = sim::ValidateMesh(c.spec.mesh);
@@ -236,7 +241,8 @@ int RunStability(const BenchOptions& options, const std::string& command) {
   for (const auto& [name, n] : counts) summary += "- " + name + ": " + std::to_string(n) + " cells\n";
   report.Text("16² cloth, 20 x 20 cm, " + std::to_string(steps) + " steps per cell, solver threads " +
               std::to_string(options.threads) + ", PCG tolerance " +
-              Sci(options.tolerance) + ", at most 100 iterations (2000 for none). Membrane: warp k, weft 0.8 k, "
+              Sci(options.tolerance) + ", at most " + std::to_string(options.max_iterations) +
+              " iterations a step (2000 for the converged bad meshes). Membrane: warp k, weft 0.8 k, "
               "shear 0.08 k, Poisson 0.3; bending B, weft 0.8 B; viscosity 2 ms / 10 ms. Base cells: edges x-, y- "
               "pinned, a fingertip rising from below into vertex (7, 7) until its top is 5 mm above the plane "
               "(0.2 s). Finger-speed cells: four edges pinned, the fingertip pressed 5 mm from above and swept "

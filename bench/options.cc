@@ -50,7 +50,8 @@ Result<BenchOptions> ParseOptions(int argc, char** argv) {
       auto v = value();
       if (!v) return Error{v.error()};
       (a == "--out" ? o.out : a == "--peers-dir" ? o.peers_dir : o.peers_src) = *v;
-    } else if (a == "--threads" || a == "--steps" || a == "--tolerance" || a == "--size") {
+    } else if (a == "--threads" || a == "--steps" || a == "--tolerance" || a == "--size" ||
+               a == "--max-iterations") {
       double v = 0;
       if (Status s = number(&v); !s) return Error{s.error()};
       if (a == "--tolerance") {
@@ -60,6 +61,9 @@ Result<BenchOptions> ParseOptions(int argc, char** argv) {
         return Error{a + " must be a positive integer"};
       } else if (a == "--threads") {
         o.threads = static_cast<int>(v);
+      } else if (a == "--max-iterations") {
+        if (v > 100000) return Error{"--max-iterations must lie in [1, 100000]"};
+        o.max_iterations = static_cast<int>(v);
       } else if (a == "--size") {
         if (v < 3 || v > 1024) return Error{"--size must lie in [3, 1024]"};
         o.size = static_cast<int>(v);

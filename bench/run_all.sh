@@ -60,6 +60,11 @@ run_mode() {
 run_mode scaling
 # the two-thread step at every size (the issue's both-cores target is 64²), in its own folder
 $bin scaling $quick --threads 2 --out "$out/threads2" || echo "run_all: two-thread scaling failed"
+# the 32² step under the real-time cap on the PCG's iterations (what the cap costs the finger
+# force is the accuracy mode's stroke case)
+rt_cap=16
+$bin scaling $quick --size 32 --max-iterations $rt_cap --out "$out/cap$rt_cap" ||
+  echo "run_all: capped scaling failed"
 run_mode trimming
 run_mode peers --peers-src "$peers_src"
 run_mode accuracy
@@ -124,6 +129,18 @@ targets() {
   if [ -f "$pe" ]; then
     awk -F, 'NR > 1 && $1 == "Bullet impl-cg (float)" && $4 == "yes" {
       printf "| >= 20x faster per step than Bullet impl-cg at N = %s (hang scene) | %.1fx | %s |\n", $2, $10, ($10 >= 20 ? "yes" : "no") }' "$pe"
+  fi
+  local capped=$out/cap$rt_cap/scaling.csv ac=$out/accuracy.csv
+  if [ -f "$capped" ]; then
+    # the finger force's error under the cap and without it, from this run's stroke sweep
+    local errors="see the accuracy section"
+    [ -f "$ac" ] && errors=$(awk -F, -v cap=$rt_cap 'NR > 1 && $1 == "stroke" && $5 == 0.001 {
+        if ($2 == "cap" && $6 == cap) c = $19; if ($2 == "tolerance") u = $19 }
+        END { if (c != "" && u != "") printf "RMS finger force error %.1e of the RMS force against %.1e uncapped", c, u;
+              else printf "see the accuracy section" }' "$ac")
+    awk -F, -v cap=$rt_cap -v errors="$errors" 'NR > 1 && $1 == 32 {
+      printf "| figure-8 scene 32², the PCG capped at %d iterations a step (%s; [cap%d/](perf/cap%d/)): median <= 250 µs | %.0f µs (%d steps at the cap) | %s |\n", cap, errors, cap, cap, $6, $18, ($6 <= 250 ? "yes" : "no")
+      printf "| the same, p99.9 <= 600 µs | %.0f µs | %s |\n", $8, ($8 <= 600 ? "yes" : "no") }' "$capped"
   fi
   local t2=$out/threads2/scaling.csv
   if [ -f "$t2" ]; then

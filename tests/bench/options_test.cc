@@ -13,7 +13,8 @@ Result<BenchOptions> Parse(std::vector<std::string> args) {
 }
 
 TEST(Options, ParsesModeAndValues) {
-  auto o = Parse({"scaling", "--quick", "--out", "x", "--steps", "20", "--size", "32", "--tolerance", "1e-5"});
+  auto o = Parse({"scaling", "--quick", "--out", "x", "--steps", "20", "--size", "32", "--tolerance", "1e-5",
+                  "--max-iterations", "16"});
   ASSERT_TRUE(o.ok()) << o.error();
   EXPECT_EQ(o->mode, "scaling");
   EXPECT_TRUE(o->quick);
@@ -21,6 +22,8 @@ TEST(Options, ParsesModeAndValues) {
   EXPECT_EQ(o->steps, 20);
   EXPECT_EQ(o->size, 32);
   EXPECT_DOUBLE_EQ(o->tolerance, 1e-5);
+  EXPECT_EQ(o->max_iterations, 16);
+  EXPECT_EQ(Parse({"scaling"})->max_iterations, 100);  // figure8-press.json's
 }
 
 TEST(Options, RejectsBadInput) {
@@ -30,6 +33,8 @@ TEST(Options, RejectsBadInput) {
                                                                 {"scaling", "--tolerance", "2"},
                                                                 {"scaling", "--tolerance", "nan"},
                                                                 {"scaling", "--size", "1"},
+                                                                {"scaling", "--max-iterations", "0"},
+                                                                {"scaling", "--max-iterations", "1e6"},
                                                                 {"scaling", "--bogus"},
                                                                 {"scaling", "peers"}}) {
     EXPECT_FALSE(Parse(args).ok()) << args.back();
