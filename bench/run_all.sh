@@ -2,7 +2,7 @@
 # Runs every fabric-bench mode and regenerates docs/performance.md from their results
 # (CSV, SVG and a Markdown fragment per mode in docs/perf/).
 #
-#   bench/run_all.sh            the real run (about 15 minutes on 2 cores), into docs/
+#   bench/run_all.sh            the real run (about 5 minutes on the 2-core VM), into docs/
 #   bench/run_all.sh --quick    a smoke run of every mode, into bench-out/quick/
 #
 # Environment: PEERS_SRC (default ../shared/peers) holds the peer programs; the peers need
@@ -169,7 +169,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo
   targets
   echo
-  echo "Where the misses come from, measured and written up in [architecture-notes.md](architecture-notes.md) (the rows on the SSOR preconditioner and on the PCG's start): the 32² tail is the few steps after each contact event (the fingertip catching or letting go of a vertex), which take 20-28 PCG iterations from a start a third to half as poor as none, and no start correction tried removes them (local, coarse and recycled-Krylov starts, each solved exactly); at 64² and 128² the step is the PCG's iteration count, which a smoothed-aggregation V-cycle halves at every size, at 2.4-2.5 times an SSOR iteration's cost (timed on a probe)."
+  echo "Where the misses come from, measured and written up in [architecture-notes.md](architecture-notes.md) (the rows on the SSOR preconditioner and on the PCG's start): the 32² tail is the few steps after each contact event (the fingertip catching or letting go of a vertex), which take 20-28 PCG iterations from a start a third to half as poor as none, and no start correction tried removes them (local, coarse and recycled-Krylov starts, each solved exactly); at 64² and 128² the step is the PCG's iteration count, which a smoothed-aggregation V-cycle halves at every size, at 2.4-2.5 times an SSOR iteration's cost (timed on a probe). A real-time cap on the PCG's iterations bounds that tail instead (the rows at a cap of 16: \`fabric-bench scaling --size 32 --max-iterations 16\`): the steps it stops early are the tail's, what that costs the finger force is the accuracy section's stroke case (its cap sweep), and the median step, which takes 6 iterations, stays as it is."
   echo
   for mode in scaling trimming peers accuracy stability work; do
     case $mode in
