@@ -57,7 +57,7 @@ struct Setting {
   std::string sweep;  // "mesh", "dt", "tolerance", "cap"
   int n;              // resolution (the case says what it means)
   double dt, tol;
-  int cap = 0;        // PCG iterations a step at most; 0: the case's own (its table says which)
+  int cap = 0;        // PCG iterations a step at most; 0: the case's own
 };
 
 struct Outcome {
@@ -65,6 +65,7 @@ struct Outcome {
   long steps = 0;
   double wall_s = 0, sim_s = 0, step_median_us = 0, step_p99_us = 0, step_p999_us = 0, iterations_mean = 0;
   int iterations_max = 0;
+  int max_iterations = 0;  // the cap the run had (the model's)
   long not_converged = 0, rejected = 0, energy_corrected = 0;
 };
 
@@ -98,6 +99,7 @@ Outcome Simulate(const sim::Model& model, double duration, const std::function<v
   const TimeStats it = Summarise(its);
   o.iterations_mean = it.mean;
   o.iterations_max = static_cast<int>(it.max);
+  o.max_iterations = model.solver.max_iterations;
   if (final_state) *final_state = std::move(state);
   return o;
 }
@@ -114,7 +116,6 @@ void UseReferenceSolver(sim::SceneSpec& spec) {
 
 struct Case {
   std::string name, title, error_label, resolution_label, reference;
-  int cap = 100;  // the PCG's iterations a step at most, where a setting does not say
   std::vector<Setting> settings;
   // runs one setting; returns the outcome with its error filled in
   std::function<Outcome(const Setting&)> run;
@@ -130,14 +131,15 @@ std::vector<Setting> Sweeps(std::vector<int> ns, int n0, std::vector<double> dts
   return s;
 }
 
-// The figure-8 cloth (PaperCloth) at n² vertices, time step dt and PCG tolerance tol
-sim::SceneSpec FigureEightCloth(int n, double dt, double tol, bool finger, int max_iterations = 100) {
+// The figure-8 cloth (PaperCloth) at n² vertices, time step dt and PCG tolerance tol, at most
+// max_iterations a step (0: PaperCloth's real-time cap)
+sim::SceneSpec FigureEightCloth(int n, double dt, double tol, bool finger, int max_iterations = 0) {
   ClothOptions co;
   co.n = n;
   co.dt = dt;
   co.tolerance = tol;
   co.finger = finger;
-  co.max_iterations = max_iterations;
+  if (max_iterations > 0) co.max_iterations = max_iterations;
   return PaperCloth(co);
 }
 
@@ -154,7 +156,6 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     const Catenary exact = Irvine(0.20, 500.0 * 0.05, 0.2 * 9.81 * 0.05);
     Case c;
     c.name = "catenary";
-    c.cap = 2000;  // CatenaryStrip's
     c.title = "Catenary strip: sag error against Irvine's closed form";
     c.error_label = "relative sag error";
     c.resolution_label = "vertices along the span";
@@ -231,7 +232,6 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     const double duration = q ? 0.3 : 2.0, length = 0.041, b = 1.5e-5, w = 0.2 * 9.81;
     Case c;
     c.name = "bending";
-    c.cap = 2000;  // Cantilever's
     c.title = "Heavy-elastica cantilever: tip error against the shooting solution";
     c.error_label = "tip position error / free length";
     c.resolution_label = "vertices along the strip";
@@ -343,7 +343,7 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
       *reference = forces(*model, &o);
     };
     c.run = [=](const Setting& s) {
-      auto model = Build(FigureEightCloth(n0, s.dt, s.tol, true, s.cap > 0 ? s.cap : 100));
+      auto model = Build(FigureEightCloth(n0, s.dt, s.tol, true, s.cap));
       if (!model || reference->empty()) return Outcome{};
       Outcome o;
       const std::vector<Eigen::Vector3d> f = forces(*model, &o);
@@ -387,10 +387,10 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     for (const Setting& s : c.settings) {
       bar.SetLabel(c.name + " " + s.sweep + " " + std::to_string(s.n));
       bar.Update(done++);
-      const int cap = s.cap > 0 ? s.cap : c.cap;
-      const auto key = std::make_tuple(s.n, s.dt, s.tol, cap);
+      const auto key = std::make_tuple(s.n, s.dt, s.tol, s.cap);
       if (!ran.count(key)) ran[key] = c.run(s);
       const Outcome o = ran[key];
+      const int cap = o.max_iterations;
       if (!std::isfinite(o.error)) {
         std::fprintf(stderr, "accuracy: %s %s %d: no error measured (a run or its reference failed)\n", c.name.c_str(),
                      s.sweep.c_str(), s.n);
@@ -439,8 +439,8 @@ int RunAccuracy(const BenchOptions& options, const std::string& command) {
     const std::string base =
         base_n > 0 ? ". Base setting of the dt and tolerance sweeps: resolution " + std::to_string(base_n) +
                          ", dt 1 ms, tolerance 1e-4 (the mesh sweep uses dt 1 ms, tolerance 1e-4)"
-                   : "; all at " + std::to_string(c.settings.front().n) + ", dt 1 ms: the tolerance swept at a cap "
-                     "of " + std::to_string(c.cap) + " iterations a step, the cap at tolerance 1e-3";
+                   : "; all at " + std::to_string(c.settings.front().n) + ", dt 1 ms: the tolerance swept at "
+                     "the case's own cap (the PCG cap column), the cap at tolerance 1e-3";
     md += "### " + c.title + "\n\nReference: " + c.reference + ". Resolution: " + c.resolution_label + base +
           ".\n\n" + table +
           "\n![" + c.name + "](perf/accuracy_" + c.name + ".svg)\n\n";

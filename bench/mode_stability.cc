@@ -39,7 +39,12 @@ struct Cell {
   sim::SceneSpec spec;
 };
 
-std::vector<Cell> Matrix(bool quick, double tol, long steps) {
+// the bad-mesh cells run again converged: is it the mesh or the cap?
+const char* const kConvergedVariant = "PCG cap 2000";
+
+// every cell of the matrix; all but the converged bad meshes at the real-time cap of `cap`
+// PCG iterations a step
+std::vector<Cell> Matrix(bool quick, double tol, long steps, int cap) {
   std::vector<Cell> cells;
   auto add = [&](Cell c) { cells.push_back(std::move(c)); };
   const std::vector<double> ks = quick ? std::vector<double>{10, 1e3, 1e6} : std::vector<double>{10, 100, 1e3, 1e4, 1e5, 1e6};
@@ -95,11 +100,12 @@ std::vector<Cell> Matrix(bool quick, double tol, long steps) {
     add({"bad mesh", "", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMeshCell(m.gap, m.row, tol, 100)});
     if (quick && m.gap < 1e-6) break;
   }
-  // the same accepted meshes with the PCG converged (2000 iterations): is it the mesh or the cap?
+  for (Cell& c : cells) c.spec.solver.max_iterations = cap;
+  // the same accepted meshes with the PCG converged (2000 iterations)
   if (!quick) {
     for (const MeshCase& m : meshes) {
       if (m.gap < 1e-6) continue;
-      add({"bad mesh", "PCG cap 2000", 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMeshCell(m.gap, m.row, tol, 2000)});
+      add({"bad mesh", kConvergedVariant, 500, 1.5e-5, 0.2, 1e-3, 0, 0, m.name, BadMeshCell(m.gap, m.row, tol, 2000)});
     }
   }
   return cells;
@@ -111,7 +117,7 @@ std::string Sci(double v) { return CsvNumber(v); }
 
 int RunStability(const BenchOptions& options, const std::string& command) {
   const long steps = options.steps > 0 ? options.steps : options.quick ? 60 : 500;
-  std::vector<Cell> cells = Matrix(options.quick, options.tolerance, steps);
+  std::vector<Cell> cells = Matrix(options.quick, options.tolerance, steps, options.max_iterations);
   Report report(options, "stability", command);
   CsvWriter csv({"group", "membrane_N_per_m", "bending_N_m", "density_kg_m2", "dt_ms", "finger_speed_m_s",
                  "grip_N", "mesh", "mesh_accepted", "mesh_message", "steps", "sim_time_s", "verdict", "stable",
@@ -136,9 +142,6 @@ int RunStability(const BenchOptions& options, const std::string& command) {
       std::fprintf(stderr, "error: %s\n", s.error().c_str());
       return 2;
     }
-    // the cells' real-time cap (100) becomes the one asked for; the bad-mesh cells that ask
-    // whether the mesh or the cap is at fault keep their 2000
-    if (c.spec.solver.max_iterations == 100) c.spec.solver.max_iterations = options.max_iterations;
     bar.SetLabel(c.group + " " + c.mesh);
     bar.Update(static_cast<long>(i));
     const Status valid = sim::ValidateMesh(c.spec.mesh);
@@ -159,7 +162,7 @@ int RunStability(const BenchOptions& options, const std::string& command) {
     const CellResult r = RunCell(*model, state, steps, limits);
     const std::string verdict = ToString(r.verdict);
     ++counts[verdict];
-    if (c.name == "PCG cap 2000") capped_verdict[c.mesh] = verdict;
+    if (c.name == kConvergedVariant) capped_verdict[c.mesh] = verdict;
     if (!r.stable()) {
       unstable += "- " + c.group + (c.name.empty() ? "" : " (" + c.name + ")") + ", k " + Sci(c.k) + " N/m, B " +
                   Sci(c.b) + " N·m, ρ " + Sci(c.rho) + " kg/m², dt " + Sci(1e3 * c.dt) + " ms" +
