@@ -421,6 +421,51 @@ FABRIC_INLINE bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal
   return true;
 }
 
+// BuildFreeRow for four free vertices at once, one per lane: the same arithmetic on the same
+// entries (the upper triangle of c_m K_ii + diagonal_add I), so the same bits as four calls,
+// with one division for the four and the blocks moved in and out of the lanes by transposes
+// (one vertex at a time, the scalar inverse was about 5 % of the 32² step). False, with nothing
+// written, unless all four A_ii are positive definite: the caller then builds them one by one.
+FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_add, double cm, double omega,
+                                  double g_scale, PackedBlock* precond, PackedBlock* g) noexcept {
+#if !defined(__AVX__)
+  return false;  // (the one-by-one path; the lanes' comparisons below are AVX's)
+#else
+  // lane m of entry (r, c): K_ii of vertex m at column c, row r (d[4 c + r]); its upper triangle
+  auto entry = [&](int at) FABRIC_INLINE_LAMBDA {
+    return V4{k[0]->data()[at], k[1]->data()[at], k[2]->data()[at], k[3]->data()[at]};
+  };
+  const V4 m00 = cm * entry(0) + diagonal_add, m01 = cm * entry(4), m02 = cm * entry(8);
+  const V4 m11 = cm * entry(5) + diagonal_add, m12 = cm * entry(9), m22 = cm * entry(10) + diagonal_add;
+  const V4 c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11;
+  const V4 det = m00 * c00 + m01 * c01 + m02 * c02, minor2 = m00 * m11 - m01 * m01;
+  const V4 zero = {};
+  // Sylvester's test and a finite determinant (the comparisons are false for NaN)
+  const __m256d definite = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(m00, zero, _CMP_GT_OQ), _mm256_cmp_pd(minor2, zero, _CMP_GT_OQ)),
+                                         _mm256_and_pd(_mm256_cmp_pd(det, zero, _CMP_GT_OQ), _mm256_cmp_pd(det, Splat(HUGE_VAL), _CMP_LT_OQ)));
+  if (_mm256_movemask_pd(definite) != 0xF) return false;
+  const V4 r = Splat(1.0) / det;
+  V4 i00 = r * c00, i01 = r * c01, i02 = r * c02;
+  V4 i11 = r * (m00 * m22 - m02 * m02), i12 = r * (m02 * m01 - m00 * m12), i22 = r * minor2;
+  // an overflowed entry makes the sum infinite or NaN
+  const V4 sum = i00 + i01 + i02 + i11 + i12 + i22;
+  if (_mm256_movemask_pd(_mm256_cmp_pd(sum * 0.0, zero, _CMP_EQ_OQ)) != 0xF) return false;
+  // out of the lanes: the columns (x0, x1, x2) of each vertex's symmetric block, times s
+  auto store = [&](V4 x00, V4 x01, V4 x02, V4 x11, V4 x12, V4 x22, double scale, PackedBlock* out) FABRIC_INLINE_LAMBDA {
+    V4 col[3][4] = {{scale * x00, scale * x01, scale * x02, zero},
+                    {scale * x01, scale * x11, scale * x12, zero},
+                    {scale * x02, scale * x12, scale * x22, zero}};
+    for (int c = 0; c < 3; ++c) {
+      Transpose(col[c][0], col[c][1], col[c][2], col[c][3]);
+      for (int m = 0; m < 4; ++m) Store(out[m].data() + 4 * c, col[c][m]);
+    }
+  };
+  store(i00, i01, i02, i11, i12, i22, omega, precond);
+  store(m00, m01, m02, m11, m12, m22, g_scale, g);
+  return true;
+#endif
+}
+
 // The blocks of row i of the forward stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at
 // data() + 4 r. The stored block of (i, j) holds the columns of K_ij where i < j, so its rows are
 // the transpose; where i > j it holds those of K_ji, and the columns of K_ji are the rows of
@@ -457,7 +502,21 @@ bool BuildSsor(const Model& model, State& state) noexcept {
     for (int i = begin; i < end; ++i) {
       FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_blocks);
     }
+    const FilterKind* filter = state.filter.data();
     for (int i = begin; i < end; ++i) {
+      if (i + 4 <= end && (filter[i] == FilterKind::kFree) & (filter[i + 1] == FilterKind::kFree) &
+                              (filter[i + 2] == FilterKind::kFree) & (filter[i + 3] == FilterKind::kFree)) {
+        const PackedBlock* const k[4] = {&state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]],
+                                         &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i + 1]]],
+                                         &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i + 2]]],
+                                         &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i + 3]]]};
+        const V4 add = {DiagonalAdd(model, state, i), DiagonalAdd(model, state, i + 1), DiagonalAdd(model, state, i + 2),
+                        DiagonalAdd(model, state, i + 3)};
+        if (BuildFreeRows4(k, add, cm, omega, g_scale, &state.ssor_precond[i], &state.ssor_diag[i])) {
+          i += 3;
+          continue;
+        }
+      }
       const double diagonal_add = DiagonalAdd(model, state, i);
       if (state.filter[i] == FilterKind::kFree) {
         if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], cm, diagonal_add, omega,
