@@ -52,16 +52,33 @@ double BendingEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
   return BendingEnergy(model, x, 0, model.num_vertices);
 }
 
+// Σ_i w_i(a_i) over the vertex rows [begin, end), w a packed term of one vertex: in the lanes of
+// two registers, alternate vertices in each, since one running sum waited on its own additions
+// (the kinetic and gravitational energies took about 2 % of the 32² step with one)
+template <typename Term>
+FABRIC_INLINE double SumOverVertices(int begin, int end, Term&& term) noexcept {
+  V4 e0 = {}, e1 = {};
+  int i = begin;
+  for (; i + 1 < end; i += 2) {
+    e0 += term(i);
+    e1 += term(i + 1);
+  }
+  if (i < end) e0 += term(i);
+  return Sum(e0 + e1);
+}
+
 double KineticEnergy(const Model& model, const Eigen::VectorXd& v, int begin, int end) noexcept {
-  double e = 0.0;
-  for (int i = begin; i < end; ++i) e += model.mass[i] * v.segment<3>(3 * i).squaredNorm();
-  return 0.5 * e;
+  return 0.5 * SumOverVertices(begin, end, [&](int i) FABRIC_INLINE_LAMBDA {
+           const V4 vi = Load3(v.data() + 3 * i);
+           return model.mass[i] * (vi * vi);
+         });
 }
 
 double GravitationalEnergy(const Model& model, const Eigen::VectorXd& x, int begin, int end) noexcept {
-  double e = 0.0;
-  for (int i = begin; i < end; ++i) e -= model.mass[i] * model.gravity.dot(x.segment<3>(3 * i));
-  return e;
+  const V4 g = Load3(model.gravity.data());
+  return -SumOverVertices(begin, end, [&](int i) FABRIC_INLINE_LAMBDA {
+    return model.mass[i] * (g * Load3(x.data() + 3 * i));
+  });
 }
 
 double BendingEnergy(const Model& model, const Eigen::VectorXd& x, int begin, int end) noexcept {
