@@ -421,11 +421,13 @@ FABRIC_INLINE bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal
   return true;
 }
 
-// BuildFreeRow for four free vertices at once, one per lane: the same arithmetic on the same
-// entries (the upper triangle of c_m K_ii + diagonal_add I), so the same bits as four calls,
-// with one division for the four and the blocks moved in and out of the lanes by transposes
-// (one vertex at a time, the scalar inverse was about 5 % of the 32² step). False, with nothing
-// written, unless all four A_ii are positive definite: the caller then builds them one by one.
+// BuildFreeRow for four free vertices at once, one per lane: the same formulas on the same
+// entries (the upper triangle of c_m K_ii + diagonal_add I), with one division for the four and
+// the blocks moved in and out of the lanes by transposes (one vertex at a time, the scalar
+// inverse was about 5 % of the 32² step). The compiler may fuse a multiply and an add where it
+// did not in the scalar code, so an entry can differ from BuildFreeRow's in its last bit. False,
+// with nothing written, unless all four A_ii are positive definite: the caller then builds them
+// one by one.
 FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_add, double cm, double omega,
                                   double g_scale, PackedBlock* precond, PackedBlock* g) noexcept {
 #if !defined(__AVX__)
