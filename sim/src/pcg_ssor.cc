@@ -394,6 +394,9 @@ bool InvertSpd(const Eigen::Matrix3d& m, Eigen::Matrix3d& inverse) noexcept {
   return true;
 }
 
+// x * 0 is 0 for a finite x and NaN otherwise
+bool AllFinite3(const Eigen::Matrix3d& m) noexcept { return (m.array() * 0.0).sum() == 0.0; }
+
 // packed columns of a symmetric 3x3 matrix times s
 void StoreScaled(const Symmetric3& m, double s, PackedBlock& out) noexcept {
   double* d = out.data();
@@ -429,7 +432,7 @@ FABRIC_INLINE bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal
 // with nothing written, unless all four A_ii are positive definite: the caller then builds them
 // one by one.
 FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_add, double cm, double omega,
-                                  double g_scale, PackedBlock* precond, PackedBlock* g) noexcept {
+                                  double g_scale, PackedBlock* const (&precond)[4], PackedBlock* const (&g)[4]) noexcept {
 #if !defined(__AVX__)
   return false;  // (the one-by-one path; the lanes' comparisons below are AVX's)
 #else
@@ -453,13 +456,14 @@ FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_
   const V4 sum = i00 + i01 + i02 + i11 + i12 + i22;
   if (_mm256_movemask_pd(_mm256_cmp_pd(sum * 0.0, zero, _CMP_EQ_OQ)) != 0xF) return false;
   // out of the lanes: the columns (x0, x1, x2) of each vertex's symmetric block, times s
-  auto store = [&](V4 x00, V4 x01, V4 x02, V4 x11, V4 x12, V4 x22, double scale, PackedBlock* out) FABRIC_INLINE_LAMBDA {
+  auto store = [&](V4 x00, V4 x01, V4 x02, V4 x11, V4 x12, V4 x22, double scale,
+                   PackedBlock* const (&out)[4]) FABRIC_INLINE_LAMBDA {
     V4 col[3][4] = {{scale * x00, scale * x01, scale * x02, zero},
                     {scale * x01, scale * x11, scale * x12, zero},
                     {scale * x02, scale * x12, scale * x22, zero}};
     for (int c = 0; c < 3; ++c) {
       Transpose(col[c][0], col[c][1], col[c][2], col[c][3]);
-      for (int m = 0; m < 4; ++m) Store(out[m].data() + 4 * c, col[c][m]);
+      for (int m = 0; m < 4; ++m) Store(out[m]->data() + 4 * c, col[c][m]);
     }
   };
   store(i00, i01, i02, i11, i12, i22, omega, precond);
@@ -504,32 +508,46 @@ bool BuildSsor(const Model& model, State& state) noexcept {
     for (int i = begin; i < end; ++i) {
       FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_blocks);
     }
-    const FilterKind* filter = state.filter.data();
-    for (int i = begin; i < end; ++i) {
-      if (i + 4 <= end && (filter[i] == FilterKind::kFree) & (filter[i + 1] == FilterKind::kFree) &
-                              (filter[i + 2] == FilterKind::kFree) & (filter[i + 3] == FilterKind::kFree)) {
-        const PackedBlock* const k[4] = {&state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]],
-                                         &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i + 1]]],
-                                         &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i + 2]]],
-                                         &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i + 3]]]};
-        const V4 add = {DiagonalAdd(model, state, i), DiagonalAdd(model, state, i + 1), DiagonalAdd(model, state, i + 2),
-                        DiagonalAdd(model, state, i + 3)};
-        if (BuildFreeRows4(k, add, cm, omega, g_scale, &state.ssor_precond[i], &state.ssor_diag[i])) {
-          i += 3;
-          continue;
-        }
+    // the free rows four at a time (BuildFreeRows4), whatever lies between them
+    int lanes[4], queued = 0;
+    auto free_row = [&](int i) {
+      if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], cm,
+                        DiagonalAdd(model, state, i), omega, g_scale, state.ssor_precond[i], state.ssor_diag[i])) {
+        ok[part] = false;
       }
-      const double diagonal_add = DiagonalAdd(model, state, i);
-      if (state.filter[i] == FilterKind::kFree) {
-        if (!BuildFreeRow(state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]], cm, diagonal_add, omega,
-                          g_scale, state.ssor_precond[i], state.ssor_diag[i])) {
-          ok[part] = false;
-        }
+    };
+    auto free_rows = [&]() {
+      const PackedBlock* k[4];
+      PackedBlock *precond[4], *g[4];
+      V4 add;
+      for (int m = 0; m < 4; ++m) {
+        const int i = lanes[m];
+        k[m] = &state.stiffness_blocks[model.pattern.block[model.pattern.diag[i]]];
+        precond[m] = &state.ssor_precond[i];
+        g[m] = &state.ssor_diag[i];
+        add[m] = DiagonalAdd(model, state, i);
+      }
+      if (!BuildFreeRows4(k, add, cm, omega, g_scale, precond, g)) {
+        for (int m = 0; m < 4; ++m) free_row(lanes[m]);
+      }
+    };
+    for (int i = begin; i < end; ++i) {
+      const FilterKind filter = state.filter[i];
+      if (filter == FilterKind::kFree) {
+        lanes[queued++] = i;
+        if (queued == 4) free_rows(), queued = 0;
         continue;
       }
       Eigen::Matrix3d a = cm * MembraneDiagonal(model, state, i);
-      a.diagonal().array() += diagonal_add;
-      // a constrained vertex: S A S + (I - S) and its inverse
+      a.diagonal().array() += DiagonalAdd(model, state, i);
+      if (filter == FilterKind::kFixed) {
+        // S = 0: P_i = 0 and G_i = 0, and the test below passes unless A_ii is not finite
+        state.ssor_precond[i].setZero();
+        state.ssor_diag[i].setZero();
+        if (!AllFinite3(a)) ok[part] = false;
+        continue;
+      }
+      // a vertex constrained along one or two axes: S A S + (I - S) and its inverse
       const Eigen::Matrix3d s = FilterMatrix(state, i);
       const Eigen::Matrix3d sas = s * a * s;
       Eigen::Matrix3d inverse;
@@ -542,6 +560,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
       state.ssor_precond[i] = Pack(Eigen::Matrix3d(omega * inverse * s));
       state.ssor_diag[i] = Pack(Eigen::Matrix3d(g_scale * sas));
     }
+    for (int m = 0; m < queued; ++m) free_row(lanes[m]);
   });
   return ok[0] && ok[1];
 }

@@ -4,10 +4,12 @@
 // iterations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "fabric/sim/contact.h"
+#include "system.h"
 #include "test_scenes.h"
 
 namespace fabric::sim {
@@ -65,6 +67,71 @@ TEST_P(Preconditioner, SsorAndBlockJacobiAgreeWithCholmodThroughContact) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Omegas, Preconditioner, ::testing::Values(0.7, 1.0, 1.5));
+
+// BuildSsor's blocks against their definition, vertex by vertex: P_i = ω D̂_i⁻¹ S_i and G_i =
+// ((2 - ω) / ω) S_i A_ii S_i, D̂_i = S_i A_ii S_i + I - S_i, A_ii = c_m K_ii + (m_i + c_b K_b,ii) I.
+// The free vertices are built four to a register, so this also checks the lanes' transposes.
+TEST(SsorBlocks, MatchTheirDefinitionOnFreePinnedAndContactVertices) {
+  const Model m = testing::CompileOrDie(PressAndStroke(LinearSolverType::kPcg, PreconditionerType::kSsor, 1.2));
+  State s = MakeState(m);
+  // on to the first step with a sliding contact (S = I - n n' on its vertex)
+  auto sliding = [&] {
+    return std::any_of(s.filter.begin(), s.filter.end(),
+                       [](FilterKind f) { return f == FilterKind::kOneAxis || f == FilterKind::kTwoAxes; });
+  };
+  for (int k = 0; k < 160 && !sliding(); ++k) {
+    SetFingersFromPaths(m, s);
+    ASSERT_EQ(Step(m, s), StepStatus::kOk) << "step " << k;
+  }
+  ASSERT_TRUE(sliding()) << "the fingertip must slide on some vertex";
+  ASSERT_TRUE(internal::BuildPreconditioner(m, s));
+  int kinds[4] = {0, 0, 0, 0};
+  const double omega = m.solver.ssor_omega, g_scale = (2.0 - omega) / omega;
+  for (int i = 0; i < m.num_vertices; ++i) {
+    ++kinds[static_cast<int>(s.filter[i])];
+    Eigen::Matrix3d a = s.membrane_coeff * internal::MembraneDiagonal(m, s, i);
+    a.diagonal().array() += internal::DiagonalAdd(m, s, i);
+    const Eigen::Matrix3d filter = internal::FilterMatrix(s, i);
+    const Eigen::Matrix3d sas = filter * a * filter;
+    const Eigen::Matrix3d d = sas + Eigen::Matrix3d::Identity() - filter;
+    const Eigen::Matrix3d g = g_scale * sas;
+    // P_i D̂_i = ω S_i (S_i commutes with D̂_i), checked as a residual: the inverse of a block this
+    // ill-conditioned (an out-of-plane stiffness 1e-2 of the in-plane one) moves by more than
+    // its round-off, the residual does not
+    const Eigen::Matrix3d p = s.ssor_precond[i].topRows<3>();
+    EXPECT_LE((p * d - omega * filter).norm(), 1e-13 * p.norm() * d.norm()) << "vertex " << i;
+    EXPECT_LE((p - p.transpose()).norm(), 1e-13 * p.norm()) << "vertex " << i;
+    EXPECT_LE((s.ssor_diag[i].topRows<3>() - g).norm(), 1e-14 * g.norm()) << "vertex " << i;
+    EXPECT_TRUE(s.ssor_precond[i].row(3).isZero(0.0) && s.ssor_diag[i].row(3).isZero(0.0)) << "vertex " << i;
+  }
+  EXPECT_GT(kinds[static_cast<int>(FilterKind::kFree)], 4);
+  EXPECT_GT(kinds[static_cast<int>(FilterKind::kFixed)], 0);
+}
+
+// A diagonal block that is not positive definite (a free vertex, built in a register's lane) or
+// not finite (a pinned one, whose blocks are zero) makes BuildSsor say so
+TEST(SsorBlocks, RefuseAnIndefiniteOrNonFiniteDiagonalBlock) {
+  const Model m = testing::CompileOrDie(PressAndStroke(LinearSolverType::kPcg, PreconditionerType::kSsor, 1.2));
+  State s = MakeState(m);
+  ASSERT_EQ(Step(m, s), StepStatus::kOk);
+  ASSERT_TRUE(internal::BuildPreconditioner(m, s));
+  auto diagonal_block = [&](State& state, int i) -> PackedBlock& {
+    return state.stiffness_blocks[m.pattern.block[m.pattern.diag[i]]];
+  };
+  const int free_vertex = m.num_vertices / 2 + 3, pinned = m.pinned.front();
+  ASSERT_EQ(s.filter[free_vertex], FilterKind::kFree);
+  ASSERT_EQ(s.filter[pinned], FilterKind::kFixed);
+  {
+    State bad = s;
+    diagonal_block(bad, free_vertex).topRows<3>() = -1e3 * m.mass[free_vertex] / bad.membrane_coeff * Eigen::Matrix3d::Identity();
+    EXPECT_FALSE(internal::BuildPreconditioner(m, bad));
+  }
+  {
+    State bad = s;
+    diagonal_block(bad, pinned)(1, 1) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(internal::BuildPreconditioner(m, bad));
+  }
+}
 
 TEST(PreconditionerOptions, RelaxationOutsideTheOpenIntervalIsRefused) {
   SolverOptions o;
