@@ -9,13 +9,18 @@
 namespace fabric::sim {
 namespace {
 
+using internal::MultiplyAdd;
+using internal::Splat;
 using internal::V4;
 
 // Triangle t's force (lane `lane` of the batch's kernel results) into state.force, and its
 // stiffness blocks R K_ab R' (+ the geometric stiffness) into their preallocated slots, the
 // upper triangle only: the block of vertices (v_a, v_b) with v_a > v_b is stored as its
 // transpose, R K_ba R' (K is symmetric). Packed column by column: column c of R K R' is
-// (R K) (row c of R)' = (R K)_0 R(c, 0) + (R K)_1 R(c, 1).
+// (R K) (row c of R)' = (R K)_0 R(c, 0) + (R K)_1 R(c, 1). The multiply-adds are fused by hand:
+// where the membrane's kernels have an eight-lane build this file is compiled with no fusing
+// (sim/CMakeLists.txt), which the scatter, not one of those kernels, does not need (fused, the
+// 32² update took about 4 µs less: the phase probe's median over four alternated rounds).
 FABRIC_INLINE void ScatterTriangle(State& state, const TriangleLanes& b, const internal::ForceLanes& lanes, int lane) noexcept {
   for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * b.v[k][lane]) += internal::Lane(lanes.f[k], lane);
   const Matrix32d& R = state.rotation[b.t[lane]];
@@ -28,13 +33,14 @@ FABRIC_INLINE void ScatterTriangle(State& state, const TriangleLanes& b, const i
   const TriangleLanes::Scatter& s = b.scatter[lane];
   for (int pair = 0; pair < 6; ++pair) {
     const double* k = s.k[pair];
-    const V4 rk0 = r0 * k[0] + r1 * k[1], rk1 = r0 * k[2] + r1 * k[3];
-    const double g = geometric[pair];
+    const V4 rk0 = MultiplyAdd(r1, Splat(k[1]), r0 * k[0]), rk1 = MultiplyAdd(r1, Splat(k[3]), r0 * k[2]);
+    const V4 g = Splat(geometric[pair]);
     double* stored = state.stiffness_blocks[s.slot[pair]].data();
     const bool first = (s.first >> pair) & 1u;
     for (int c = 0; c < 3; ++c) {
-      const V4 column = rk0 * rc0[c] + rk1 * rc1[c] + g * kUnit[c];
-      internal::Store(stored + 4 * c, first ? column : internal::Load(stored + 4 * c) + column);
+      const V4 diagonal = g * kUnit[c];
+      const V4 base = first ? diagonal : internal::Load(stored + 4 * c) + diagonal;
+      internal::Store(stored + 4 * c, MultiplyAdd(rk1, rc1[c], MultiplyAdd(rk0, rc0[c], base)));
     }
   }
 }
