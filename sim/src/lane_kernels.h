@@ -3,7 +3,9 @@
 // register where the target has one (membrane_lanes8.cc, two batches of four at once). Each
 // kernel does the same operations in the same order whatever V is, and every operation is
 // lane by lane and correctly rounded, so a triangle's results are the same to the bit in every
-// width. V's splat, square root, max and min come from LaneOps<V>. Private to sim.
+// width. V's splat, square root, max, min and fused multiply-adds come from LaneOps<V>: the
+// multiply-adds are fused here by hand, not by the compiler, which fuses differently in code of
+// different widths (the files of these kernels are built without its fusing: sim/CMakeLists.txt). Private to sim.
 #pragma once
 
 #include "packed.h"
@@ -18,10 +20,21 @@ struct LaneOps<V4> {
   FABRIC_INLINE static V4 Sqrt(V4 a) noexcept { return internal::Sqrt(a); }
   FABRIC_INLINE static V4 Max(V4 a, V4 b) noexcept { return internal::Max(a, b); }
   FABRIC_INLINE static V4 Min(V4 a, V4 b) noexcept { return internal::Min(a, b); }
+  FABRIC_INLINE static V4 MultiplyAdd(V4 a, V4 b, V4 c) noexcept { return internal::MultiplyAdd(a, b, c); }
+  FABRIC_INLINE static V4 MultiplySub(V4 a, V4 b, V4 c) noexcept { return internal::MultiplySub(a, b, c); }
 };
 template <typename V>
 FABRIC_INLINE V SplatAs(double s) noexcept {
   return LaneOps<V>::Splat(s);
+}
+// a b + c and a b - c, rounded once
+template <typename V>
+FABRIC_INLINE V Fma(V a, V b, V c) noexcept {
+  return LaneOps<V>::MultiplyAdd(a, b, c);
+}
+template <typename V>
+FABRIC_INLINE V Fms(V a, V b, V c) noexcept {
+  return LaneOps<V>::MultiplySub(a, b, c);
 }
 
 // a 3-vector in each lane
@@ -41,13 +54,18 @@ template <typename V>
 FABRIC_INLINE Lanes3Of<V> operator*(V s, const Lanes3Of<V>& a) noexcept {
   return {s * a.x, s * a.y, s * a.z};
 }
+// s a + t b
+template <typename V>
+FABRIC_INLINE Lanes3Of<V> Combine(V s, const Lanes3Of<V>& a, V t, const Lanes3Of<V>& b) noexcept {
+  return {Fma(t, b.x, s * a.x), Fma(t, b.y, s * a.y), Fma(t, b.z, s * a.z)};
+}
 template <typename V>
 FABRIC_INLINE V Dot(const Lanes3Of<V>& a, const Lanes3Of<V>& b) noexcept {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
+  return Fma(a.z, b.z, Fma(a.y, b.y, a.x * b.x));
 }
 template <typename V>
 FABRIC_INLINE Lanes3Of<V> Cross(const Lanes3Of<V>& a, const Lanes3Of<V>& b) noexcept {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+  return {Fms(a.y, b.z, a.z * b.y), Fms(a.z, b.x, a.x * b.z), Fms(a.x, b.y, a.y * b.x)};
 }
 
 // the rest data of the lanes' triangles (TriangleLanes)
@@ -112,8 +130,8 @@ FABRIC_INLINE StrainLanesOf<V> StrainOf(const ElementLanesOf<V>& e, const Rotati
   const Lanes3Of<V> d1 = c.x1 - c.x0, d2 = c.x2 - c.x0;
   const V u1x = Dot(r.a, d1) - e.p1x, u1y = Dot(r.b, d1) - e.p1y;
   const V u2x = Dot(r.a, d2) - e.p2x, u2y = Dot(r.b, d2) - e.p2y;
-  return {e.g1x * u1x + e.g2x * u2x, e.g1y * u1y + e.g2y * u2y,
-          (e.g1y * u1x + e.g1x * u1y) + (e.g2y * u2x + e.g2x * u2y)};
+  return {Fma(e.g2x, u2x, e.g1x * u1x), Fma(e.g2y, u2y, e.g1y * u1y),
+          Fma(e.g1x, u1y, e.g1y * u1x) + Fma(e.g2x, u2y, e.g2y * u2x)};
 }
 
 // σ = C ε
@@ -123,8 +141,10 @@ struct StressLanesOf {
 };
 template <typename V, typename C>
 FABRIC_INLINE StressLanesOf<V> StressOf(const StrainLanesOf<V>& e, const C& c) noexcept {
-  return {c(0, 0) * e.e11 + c(0, 1) * e.e22 + c(0, 2) * e.e12, c(1, 0) * e.e11 + c(1, 1) * e.e22 + c(1, 2) * e.e12,
-          c(2, 0) * e.e11 + c(2, 1) * e.e22 + c(2, 2) * e.e12};
+  auto row = [&](int r) FABRIC_INLINE_LAMBDA {
+    return Fma(SplatAs<V>(c(r, 2)), e.e12, Fma(SplatAs<V>(c(r, 1)), e.e22, SplatAs<V>(c(r, 0)) * e.e11));
+  };
+  return {row(0), row(1), row(2)};
 }
 
 template <typename V>
@@ -138,15 +158,15 @@ FABRIC_INLINE PolarLanesOf<V> PolarOf(const ElementLanesOf<V>& e, const CornerLa
   const Lanes3Of<V> normal = Cross(d1, d2);
   const V l1_squared = Dot(d1, d1), nn = LaneOps<V>::Sqrt(Dot(normal, normal)), d12 = Dot(d1, d2);
   // f = [[l1², d1.d2], [0, |n|]] Dm⁻¹, whose rows of Dm⁻¹ are g1 and g2
-  const V f00 = l1_squared * e.g1x + d12 * e.g2x, f01 = l1_squared * e.g1y + d12 * e.g2y;
+  const V f00 = Fma(d12, e.g2x, l1_squared * e.g1x), f01 = Fma(d12, e.g2y, l1_squared * e.g1y);
   const V f10 = nn * e.g2x, f11 = nn * e.g2y;
   const V cosine = f00 + f11, sine = f10 - f01;
-  const V r_squared = cosine * cosine + sine * sine;
+  const V r_squared = Fma(sine, sine, cosine * cosine);
   // R = [a b] [[c, -s], [s, c]] / r = [|n| d1, n x d1] [[c, -s], [s, c]] / (l1 |n| r)
   const V scale = SplatAs<V>(1.0) / LaneOps<V>::Sqrt(l1_squared * (nn * nn) * r_squared);
   const Lanes3Of<V> w0 = nn * d1, w1 = Cross(normal, d1);
   const V cs = cosine * scale, sn = sine * scale;
-  return {{cs * w0 + sn * w1, cs * w1 - sn * w0}, nn, l1_squared, r_squared, scale};
+  return {{Combine(cs, w0, sn, w1), Combine(cs, w1, SplatAs<V>(0.0) - sn, w0)}, nn, l1_squared, r_squared, scale};
 }
 
 // ½ A ε'σ, the membrane energy of each lane under the rotation r, and its stress σ
@@ -156,7 +176,7 @@ FABRIC_INLINE V EnergiesAndStressOf(const ElementLanesOf<V>& e, const RotationLa
   // ½ u' K u with K = A B' C B is ½ A ε' C ε
   const StrainLanesOf<V> strain = StrainOf(e, r, c);
   s = StressOf(strain, elasticity);
-  return SplatAs<V>(0.5) * e.area * (strain.e11 * s.s11 + strain.e22 * s.s22 + strain.e12 * s.s12);
+  return SplatAs<V>(0.5) * e.area * Fma(strain.e12, s.s12, Fma(strain.e22, s.s22, strain.e11 * s.s11));
 }
 template <typename V, typename C>
 FABRIC_INLINE V EnergiesOf(const ElementLanesOf<V>& e, const RotationLanesOf<V>& r, const CornerLanesOf<V>& c,
@@ -175,18 +195,19 @@ FABRIC_INLINE void GeometricFromStressOf(const ElementLanesOf<V>& e, V s11, V s2
   // division, the same in every lane, where the sign pattern changes from triangle to triangle.
   const V zero = SplatAs<V>(0.0);
   const V mean = SplatAs<V>(0.5) * (s11 + s22), half_gap = SplatAs<V>(0.5) * (s11 - s22);
-  const V d = LaneOps<V>::Sqrt(half_gap * half_gap + s12 * s12);
+  const V d = LaneOps<V>::Sqrt(Fma(s12, s12, half_gap * half_gap));
   const V p = LaneOps<V>::Max(mean + d, zero), q = LaneOps<V>::Min(mean - d, zero);
   const V s = p / LaneOps<V>::Max(p - q, SplatAs<V>(1e-300));
   const V t11 = s * (s11 - q), t22 = s * (s22 - q), t12 = s * s12;
   // A g_a' σ⁺ g_b for the shape gradients g_1, g_2 and g_0 = -(g_1 + g_2): three products give
   // the other three entries
-  const V sg1x = t11 * e.g1x + t12 * e.g1y, sg1y = t12 * e.g1x + t22 * e.g1y;
-  const V sg2x = t11 * e.g2x + t12 * e.g2y, sg2y = t12 * e.g2x + t22 * e.g2y;
-  const V m11 = e.g1x * sg1x + e.g1y * sg1y, m12 = e.g1x * sg2x + e.g1y * sg2y, m22 = e.g2x * sg2x + e.g2y * sg2y;
+  const V sg1x = Fma(t12, e.g1y, t11 * e.g1x), sg1y = Fma(t22, e.g1y, t12 * e.g1x);
+  const V sg2x = Fma(t12, e.g2y, t11 * e.g2x), sg2y = Fma(t22, e.g2y, t12 * e.g2x);
+  const V m11 = Fma(e.g1y, sg1y, e.g1x * sg1x), m12 = Fma(e.g1y, sg2y, e.g1x * sg2x);
+  const V m22 = Fma(e.g2y, sg2y, e.g2x * sg2x);
   out.g11 = e.area * m11, out.g12 = e.area * m12, out.g22 = e.area * m22;
   out.g01 = e.area * (zero - (m11 + m12)), out.g02 = e.area * (zero - (m12 + m22));
-  out.g00 = e.area * (m11 + SplatAs<V>(2.0) * m12 + m22);
+  out.g00 = e.area * Fma(SplatAs<V>(2.0), m12, m11 + m22);
 }
 
 // the forces and geometric stiffness from the lanes' stress σ (ForcesOf's second half)
@@ -199,8 +220,8 @@ FABRIC_INLINE void ForcesFromStressOf(const ElementLanesOf<V>& e, const Rotation
   const V gy[3] = {zero - (e.g1y + e.g2y), e.g1y, e.g2y};
   const V minus_area = zero - e.area;
   for (int k = 0; k < 3; ++k) {
-    const V lx = minus_area * (gx[k] * s.s11 + gy[k] * s.s12), ly = minus_area * (gy[k] * s.s22 + gx[k] * s.s12);
-    out.f[k] = lx * r.a + ly * r.b;
+    const V lx = minus_area * Fma(gy[k], s.s12, gx[k] * s.s11), ly = minus_area * Fma(gx[k], s.s12, gy[k] * s.s22);
+    out.f[k] = Combine(lx, r.a, ly, r.b);
   }
   if (geometric) {
     GeometricFromStressOf(e, s.s11, s.s22, s.s12, out);

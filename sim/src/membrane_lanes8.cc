@@ -51,6 +51,8 @@ struct LaneOps<V8> {
   FABRIC_INLINE static V8 Sqrt(V8 a) noexcept { return _mm512_mask_sqrt_pd(a, 0xFF, a); }
   FABRIC_INLINE static V8 Max(V8 a, V8 b) noexcept { return _mm512_mask_max_pd(a, 0xFF, a, b); }
   FABRIC_INLINE static V8 Min(V8 a, V8 b) noexcept { return _mm512_mask_min_pd(a, 0xFF, a, b); }
+  FABRIC_INLINE static V8 MultiplyAdd(V8 a, V8 b, V8 c) noexcept { return _mm512_mask_fmadd_pd(a, 0xFF, b, c); }
+  FABRIC_INLINE static V8 MultiplySub(V8 a, V8 b, V8 c) noexcept { return _mm512_mask_fmsub_pd(a, 0xFF, b, c); }
 };
 
 void PolarPair8(const ElementLanes (&e)[2], const CornerLanes (&c)[2], PolarLanes (&out)[2]) noexcept {

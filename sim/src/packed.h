@@ -83,6 +83,14 @@ FABRIC_INLINE V4 MultiplyAdd(V4 a, V4 b, V4 c) noexcept {
   return a * b + c;
 #endif
 }
+// a * b - c, rounded once where the target has FMA
+FABRIC_INLINE V4 MultiplySub(V4 a, V4 b, V4 c) noexcept {
+#if defined(__FMA__)
+  return _mm256_fmsub_pd(a, b, c);
+#else
+  return a * b - c;
+#endif
+}
 
 // Loads and stores through a vector type of double's alignment and alias set. (A memcpy is
 // a character access to the compiler: it may alias anything, so after each store the sweeps
