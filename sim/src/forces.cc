@@ -26,7 +26,10 @@ FABRIC_INLINE void ScatterTriangle(State& state, const TriangleLanes& b, const i
   const Matrix32d& R = state.rotation[b.t[lane]];
   const double geometric[6] = {lanes.g00[lane], lanes.g01[lane], lanes.g02[lane],
                                lanes.g11[lane], lanes.g12[lane], lanes.g22[lane]};
-  const V4 r0 = {R(0, 0), R(1, 0), R(2, 0), 0.0}, r1 = {R(0, 1), R(1, 1), R(2, 1), 0.0};
+  // R's columns, stored one after the other (Matrix32d is column-major); the first with the
+  // second's first entry loaded and cleared (a masked load is slower), and neither assembled from
+  // scalars (GCC then emits a register vmovq that valgrind cannot run: bench/run_all.sh's callgrind)
+  const V4 r0 = internal::ZeroLast(internal::Load(R.data())), r1 = internal::Load3(R.data() + 3);
   const V4 rc0[3] = {internal::Splat(R(0, 0)), internal::Splat(R(1, 0)), internal::Splat(R(2, 0))};
   const V4 rc1[3] = {internal::Splat(R(0, 1)), internal::Splat(R(1, 1)), internal::Splat(R(2, 1))};
   static constexpr V4 kUnit[3] = {{1.0, 0.0, 0.0, 0.0}, {0.0, 1.0, 0.0, 0.0}, {0.0, 0.0, 1.0, 0.0}};

@@ -128,6 +128,14 @@ FABRIC_INLINE void Store3(double* d, V4 v) noexcept {
   _mm_store_sd(d + 2, v.hi);
 #endif
 }
+// v with its last lane zero
+FABRIC_INLINE V4 ZeroLast(V4 v) noexcept {
+#if defined(__AVX__)
+  return _mm256_blend_pd(v, _mm256_setzero_pd(), 0x8);
+#else
+  return V4{v[0], v[1], v[2], 0.0};
+#endif
+}
 FABRIC_INLINE V4 Load(const Packed3& x) noexcept { return Load(x.data()); }
 FABRIC_INLINE void Store(Packed3& x, V4 v) noexcept { Store(x.data(), v); }
 FABRIC_INLINE double Sum(V4 v) noexcept { return (v[0] + v[1]) + (v[2] + v[3]); }
