@@ -91,9 +91,11 @@ if command -v valgrind > /dev/null; then
   scratch=$(mktemp -d)
   for n in $sizes; do
     cg=$scratch/callgrind.out
+    # a failed count (valgrind cannot decode an instruction, say) is reported in the table, and
+    # the rest of the report is still written
     valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$cg" \
-      $bin work --size "$n" --steps $cg_steps --no-progress --out "$scratch" > /dev/null 2>&1
-    ir=$(awk '/^summary:/ {print $2}' "$cg")
+      $bin work --size "$n" --steps $cg_steps --no-progress --out "$scratch" > /dev/null 2>&1 || true
+    ir=$(awk '/^summary:/ {print $2}' "$cg" 2> /dev/null || true)
     rm -f "$cg"
     if [ -z "$ir" ] || [ "$ir" = 0 ]; then
       echo "$n,$cg_steps,nan" >> "$out/work_callgrind.csv"
