@@ -432,7 +432,8 @@ FABRIC_INLINE bool BuildFreeRow(const PackedBlock& k, double cm, double diagonal
 // with nothing written, unless all four A_ii are positive definite: the caller then builds them
 // one by one.
 FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_add, double cm, double omega,
-                                  double g_scale, PackedBlock* const (&precond)[4], PackedBlock* const (&g)[4]) noexcept {
+                                  double g_scale, PackedBlock* const (&precond)[4],
+                                  PackedBlock* const (&g)[4]) noexcept {
 #if !defined(__AVX__)
   return false;  // (the one-by-one path; the lanes' comparisons below are AVX's)
 #else
@@ -445,9 +446,11 @@ FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_
   const V4 c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22, c02 = m01 * m12 - m02 * m11;
   const V4 det = m00 * c00 + m01 * c01 + m02 * c02, minor2 = m00 * m11 - m01 * m01;
   const V4 zero = {};
-  // Sylvester's test and a finite determinant (the comparisons are false for NaN)
-  const __m256d definite = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(m00, zero, _CMP_GT_OQ), _mm256_cmp_pd(minor2, zero, _CMP_GT_OQ)),
-                                         _mm256_and_pd(_mm256_cmp_pd(det, zero, _CMP_GT_OQ), _mm256_cmp_pd(det, Splat(HUGE_VAL), _CMP_LT_OQ)));
+  // Sylvester's test and a finite determinant (each comparison is false for NaN)
+  auto positive = [&](V4 x) FABRIC_INLINE_LAMBDA { return _mm256_cmp_pd(x, zero, _CMP_GT_OQ); };
+  const __m256d finite = _mm256_cmp_pd(det, Splat(HUGE_VAL), _CMP_LT_OQ);
+  const __m256d definite = _mm256_and_pd(_mm256_and_pd(positive(m00), positive(minor2)),
+                                         _mm256_and_pd(positive(det), finite));
   if (_mm256_movemask_pd(definite) != 0xF) return false;
   const V4 r = Splat(1.0) / det;
   V4 i00 = r * c00, i01 = r * c01, i02 = r * c02;

@@ -123,7 +123,9 @@ TEST(SsorBlocks, RefuseAnIndefiniteOrNonFiniteDiagonalBlock) {
   ASSERT_EQ(s.filter[pinned], FilterKind::kFixed);
   {
     State bad = s;
-    diagonal_block(bad, free_vertex).topRows<3>() = -1e3 * m.mass[free_vertex] / bad.membrane_coeff * Eigen::Matrix3d::Identity();
+    // c_m K_ii + m_i I with K_ii = -(1000 m_i / c_m) I: negative definite
+    diagonal_block(bad, free_vertex).topRows<3>() =
+        -1e3 * m.mass[free_vertex] / bad.membrane_coeff * Eigen::Matrix3d::Identity();
     EXPECT_FALSE(internal::BuildPreconditioner(m, bad));
   }
   {
