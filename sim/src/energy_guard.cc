@@ -52,9 +52,9 @@ double BendingEnergy(const Model& model, const Eigen::VectorXd& x) noexcept {
   return BendingEnergy(model, x, 0, model.num_vertices);
 }
 
-// Σ_i w_i(a_i) over the vertex rows [begin, end), w a packed term of one vertex: in the lanes of
-// two registers, alternate vertices in each, since one running sum waited on its own additions
-// (the kinetic and gravitational energies took about 2 % of the 32² step with one)
+// The sum over the vertex rows [begin, end) of term(i), a packed 3-vector: in the lanes of two
+// registers, alternate vertices in each, since one running sum waited on its own additions (the
+// kinetic and gravitational energies took about 2 % of the 32² step with one)
 template <typename Term>
 FABRIC_INLINE double SumOverVertices(int begin, int end, Term&& term) noexcept {
   V4 e0 = {}, e1 = {};

@@ -18,9 +18,9 @@ using internal::V4;
 // upper triangle only: the block of vertices (v_a, v_b) with v_a > v_b is stored as its
 // transpose, R K_ba R' (K is symmetric). Packed column by column: column c of R K R' is
 // (R K) (row c of R)' = (R K)_0 R(c, 0) + (R K)_1 R(c, 1). The multiply-adds are fused by hand:
-// where the membrane's kernels have an eight-lane build this file is compiled with no fusing
-// (sim/CMakeLists.txt), which the scatter, not one of those kernels, does not need (fused, the
-// 32² update took about 4 µs less: the phase probe's median over four alternated rounds).
+// where the eight-lane kernels are built, this file is compiled without the compiler's fusing
+// (sim/CMakeLists.txt), which only those kernels need; fused, the 32² update took about 4 µs
+// less (the phase probe's median over four alternated rounds).
 FABRIC_INLINE void ScatterTriangle(State& state, const TriangleLanes& b, const internal::ForceLanes& lanes, int lane) noexcept {
   for (int k = 0; k < 3; ++k) state.force.segment<3>(3 * b.v[k][lane]) += internal::Lane(lanes.f[k], lane);
   const Matrix32d& R = state.rotation[b.t[lane]];
