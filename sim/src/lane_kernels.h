@@ -5,7 +5,8 @@
 // lane by lane and correctly rounded, so a triangle's results are the same to the bit in every
 // width. V's splat, square root, max, min and fused multiply-adds come from LaneOps<V>: the
 // multiply-adds are fused here by hand, not by the compiler, which fuses differently in code of
-// different widths (the files of these kernels are built without its fusing: sim/CMakeLists.txt). Private to sim.
+// different widths (the files of these kernels are built without its fusing:
+// sim/CMakeLists.txt). Private to sim.
 #pragma once
 
 #include "packed.h"
