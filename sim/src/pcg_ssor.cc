@@ -448,9 +448,9 @@ FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_
   const V4 zero = {};
   // Sylvester's test and a finite determinant (each comparison is false for NaN)
   auto positive = [&](V4 x) FABRIC_INLINE_LAMBDA { return _mm256_cmp_pd(x, zero, _CMP_GT_OQ); };
-  const __m256d finite = _mm256_cmp_pd(det, Splat(HUGE_VAL), _CMP_LT_OQ);
+  const __m256d finite_det = _mm256_cmp_pd(det, Splat(HUGE_VAL), _CMP_LT_OQ);
   const __m256d definite = _mm256_and_pd(_mm256_and_pd(positive(m00), positive(minor2)),
-                                         _mm256_and_pd(positive(det), finite));
+                                         _mm256_and_pd(positive(det), finite_det));
   if (_mm256_movemask_pd(definite) != 0xF) return false;
   const V4 r = Splat(1.0) / det;
   V4 i00 = r * c00, i01 = r * c01, i02 = r * c02;
