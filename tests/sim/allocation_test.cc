@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <new>
+
 #include "allocation_counter.h"
 
 #include "fabric/sim/contact.h"
@@ -85,6 +87,36 @@ TEST(Allocation, TheCounterSeesAnAllocation) {
   const long allocations = fabric::testing::StopCountingAllocations();
   delete p;
   EXPECT_GE(allocations, 1);
+}
+
+// every form of new, the nothrow and aligned ones too: libstdc++'s nothrow new calls the plain
+// one the counter replaces, but a runtime with its own (ASan's, in the debug preset) did not, so
+// its allocations went unseen and into the counter's free
+TEST(Allocation, TheCounterSeesEveryFormOfNew) {
+  struct alignas(64) Wide {
+    double x[8];
+  };
+  // the compiler may leave out a new whose result nothing uses
+  auto keep = [](void* p) { asm volatile("" : : "g"(p) : "memory"); };
+  fabric::testing::StartCountingAllocations();
+  int* a = new int(1);
+  int* b = new int[3];
+  int* c = new (std::nothrow) int(2);
+  int* d = new (std::nothrow) int[3];
+  Wide* e = new Wide;
+  Wide* f = new (std::nothrow) Wide;
+  const long allocations = fabric::testing::StopCountingAllocations();
+  for (void* p : {static_cast<void*>(a), static_cast<void*>(b), static_cast<void*>(c), static_cast<void*>(d),
+                  static_cast<void*>(e), static_cast<void*>(f)}) {
+    keep(p);
+  }
+  delete a;
+  delete[] b;
+  delete c;
+  delete[] d;
+  delete e;
+  delete f;
+  EXPECT_EQ(allocations, 6);
 }
 
 }  // namespace
