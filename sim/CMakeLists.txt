@@ -15,6 +15,7 @@ add_library(fabric_sim
   src/step.cc
   src/system.cc
   src/pcg_ssor.cc
+  src/ssor_build.cc
   src/pcg_start.cc
   src/version.cc
   src/worker_pair.cc)

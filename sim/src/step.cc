@@ -32,9 +32,7 @@ void PredictVelocityChange(const Model& model, const State& state, Eigen::Vector
 
 namespace {
 
-// x * 0 is 0 for a finite x and NaN for an infinite or NaN one, so the sum is 0 exactly when
-// every entry is finite; a vectorised sum, where Eigen's allFinite() tests entry by entry
-bool AllFinite(const Eigen::VectorXd& v) noexcept { return (v.array() * 0.0).sum() == 0.0; }
+using internal::AllFinite;
 
 // no cloth gains 1000 m/s in one step: a solve that says so has failed
 constexpr double kMaxVelocityChange = 1e3;

@@ -36,6 +36,14 @@ void AddBendingProduct(const Model& model, double scale, const Eigen::VectorXd& 
 void AddMembraneProduct(const Model& model, const State& state, double scale,
                         const Eigen::VectorXd& x, Eigen::VectorXd& y) noexcept;
 
+// Whether every entry of m is finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN
+// one, so the sum is 0 exactly then (a vectorised sum, where Eigen's allFinite() tests entry by
+// entry)
+template <typename Derived>
+bool AllFinite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  return (m.array() * 0.0).sum() == 0.0;
+}
+
 // S x for one vertex
 inline Eigen::Vector3d Filtered(const State& state, int i, const Eigen::Vector3d& x) noexcept {
   switch (state.filter[i]) {
