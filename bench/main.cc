@@ -5,6 +5,7 @@
 
 #include "modes.h"
 #include "report.h"
+#include "scenes.h"
 
 namespace {
 
@@ -37,6 +38,8 @@ const char* const kUsage =
     "  --no-progress    no progress bar on stderr\n"
     "  --per-step       scaling: each timed step's time, PCG iterations and contact events\n"
     "                   in scaling_steps_N.csv\n"
+    "  --double-sweeps  every scene's SSOR sweeps in double precision (by default they are\n"
+    "                   single where the scene allows: solver.single_precision_sweeps)\n"
     "  -h, --help       this text; `fabric-bench MODE --help` for one mode\n";
 
 }  // namespace
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fabric-bench: %s\n", options.error().c_str());
     return 2;
   }
+  SetDoubleSweeps(options->double_sweeps);
   struct ModeEntry {
     const char* name;
     int (*run)(const BenchOptions&, const std::string&);

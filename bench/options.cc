@@ -46,6 +46,8 @@ Result<BenchOptions> ParseOptions(int argc, char** argv) {
       o.progress = false;
     } else if (a == "--per-step") {
       o.per_step = true;
+    } else if (a == "--double-sweeps") {
+      o.double_sweeps = true;
     } else if (a == "--out" || a == "--peers-dir" || a == "--peers-src") {
       auto v = value();
       if (!v) return Error{v.error()};

@@ -20,6 +20,7 @@ struct BenchOptions {
   int threads = 1;         // solver threads (2: the step split over a second core, the SSOR sweeping two halves)
   double tolerance = 1e-3;  // PCG relative tolerance of the timing scenes (figure8-press.json's)
   int max_iterations = 100;  // PCG iterations a step at most in the timing scenes (figure8-press.json's)
+  bool double_sweeps = false;  // every scene's SSOR sweeps in double precision (solver.single_precision_sweeps off)
   long steps = 0;          // timed steps per configuration; 0: the mode's default
   int size = 0;            // one grid size only (scaling, work); 0: the mode's sizes
   std::string peers_dir;   // prebuilt peer programs (bt_cloth, mj_cloth); empty: build them

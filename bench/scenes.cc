@@ -102,11 +102,20 @@ sim::SceneSpec PressedCloth(int n, double depth, double dt, double tolerance) {
   return spec;
 }
 
+namespace {
+bool g_double_sweeps = false;  // the whole run's (main sets it once, from --double-sweeps)
+}  // namespace
+
+void SetDoubleSweeps(bool double_sweeps) { g_double_sweeps = double_sweeps; }
+
 Result<sim::Model> Build(const sim::SceneSpec& spec) {
   std::string error;
   if (Status s = sim::ValidateMesh(spec.mesh); !s) return Error{"mesh: " + s.error()};
   if (!spec.IsValid(&error)) return Error{"scene: " + error};
-  return sim::Compile(spec);
+  if (!g_double_sweeps) return sim::Compile(spec);
+  sim::SceneSpec double_spec = spec;
+  double_spec.solver.single_precision_sweeps = false;
+  return sim::Compile(double_spec);
 }
 
 }  // namespace fabric::bench

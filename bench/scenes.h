@@ -47,8 +47,10 @@ sim::SceneSpec Cantilever(int nx, double rigidity, double dt, double tolerance);
 // plane over 0.1 s and then held (the contact accuracy case).
 sim::SceneSpec PressedCloth(int n, double depth, double dt, double tolerance);
 
-// Fails with the compiler's message.
+// Fails with the compiler's message. With SetDoubleSweeps(true) first, the scene's SSOR sweeps
+// run in double precision (fabric-bench --double-sweeps: solver.single_precision_sweeps off).
 Result<sim::Model> Build(const sim::SceneSpec& spec);
+void SetDoubleSweeps(bool double_sweeps);
 
 
 }  // namespace fabric::bench

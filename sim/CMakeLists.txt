@@ -14,6 +14,8 @@ add_library(fabric_sim
   src/state.cc
   src/step.cc
   src/system.cc
+  src/paired_layout.cc
+  src/pcg_paired.cc
   src/pcg_ssor.cc
   src/ssor_build.cc
   src/pcg_start.cc

@@ -106,6 +106,9 @@ Result<sim::SceneSpec> SceneFromJson(const nlohmann::json& j, const std::string&
     }
     if (s.contains("energy_guard")) spec.solver.energy_guard = s["energy_guard"].get<bool>();
     if (s.contains("rescue_iterations")) spec.solver.rescue_iterations = s["rescue_iterations"].get<int>();
+    if (s.contains("single_precision_sweeps")) {
+      spec.solver.single_precision_sweeps = s["single_precision_sweeps"].get<bool>();
+    }
     if (s.contains("linear_solver")) {
       auto type = sim::LinearSolverFromString(s["linear_solver"].get<std::string>());
       if (!type) return Error{"solver.linear_solver: " + type.error()};

@@ -6,6 +6,7 @@
 
 #include "fabric/sim/bending.h"
 #include "fabric/sim/membrane.h"
+#include "paired_sweeps.h"
 
 namespace fabric::sim {
 namespace {
@@ -114,7 +115,8 @@ int ForwardSlot(const SweepStream& forward, int i, int j) {
 }
 
 // The rank of each vertex in the forward sweep: part 0 (its chain A ascending, its chain B
-// descending, then its band ascending), part 1 the same, then the separator ascending. Rows of
+// descending, then its band in ThreadSplit::band_step's direction), part 1 the same, then the
+// separator ascending. Rows of
 // different parts or chains share no block, so only the order within a chain, and of a band
 // after its chains and the separator after everything, is ever compared.
 std::vector<int> ForwardRanks(int nv, const ThreadSplit& split) {
@@ -124,7 +126,11 @@ std::vector<int> ForwardRanks(int nv, const ThreadSplit& split) {
     const auto [begin, end] = split.Part(p, nv);
     for (int v = begin; v < split.chain_a_end[p]; ++v) order.push_back(v);
     for (int v = end - 1; v >= split.chain_b_begin[p]; --v) order.push_back(v);
-    for (int v = split.chain_a_end[p]; v < split.chain_b_begin[p]; ++v) order.push_back(v);
+    if (split.band_step[p] > 0) {
+      for (int v = split.chain_a_end[p]; v < split.chain_b_begin[p]; ++v) order.push_back(v);
+    } else {
+      for (int v = split.chain_b_begin[p] - 1; v >= split.chain_a_end[p]; --v) order.push_back(v);
+    }
   }
   for (int v = split.part0_end; v < split.part1_begin; ++v) order.push_back(v);
   std::vector<int> rank(nv);
@@ -242,11 +248,11 @@ void MakeLanes(const Model& m, ThreadSplit& split) {
 // many vertices, with no row of the first coupled to the second (reach[a]: one past the largest
 // column of the rows below a); false where the narrowest such band is over an eighth of the
 // range. For a grid numbered row by row it is the two or three rows the bending stencil reaches.
-bool FindBand(const std::vector<int>& reach, int begin, int end, int& a, int& b) {
+bool FindBand(const std::vector<int>& reach, int begin, int end, int& a, int& b, int width_ratio = 8) {
   a = begin + 1;
   while (a < end && a - begin < end - std::max(reach[a], a)) ++a;
   b = std::max(reach[a], a);
-  return 8 * (b - a) <= end - begin && b < end;
+  return width_ratio * (b - a) <= end - begin && b < end;
 }
 
 // Each part one chain: the order of one thread (ThreadSplit::chain_a_end)
@@ -259,8 +265,10 @@ void KeepPartsWhole(ThreadSplit& split) {
 // interleaves the parts' sweeps). The separator is the band (FindBand) of all the vertices. A
 // mesh numbered so that no narrow band exists, or a tiny one, keeps everything in part 0:
 // correct, at the speed of one sweep chain. On two threads each part is cut by its own band
-// where that is narrow (ThreadSplit::chain_a_end).
-ThreadSplit MakeThreadSplit(const Model& m) {
+// where that is narrow (ThreadSplit::chain_a_end); so is each part for the paired sweeps on one
+// thread (`paired`), where a band up to a quarter of its part still pays: its rows run single
+// while the two chains around it run as a second chain of pairs.
+ThreadSplit MakeThreadSplit(const Model& m, bool paired) {
   const int nv = m.num_vertices;
   ThreadSplit split;
   split.part0_end = split.part1_begin = split.vertex_half = nv;
@@ -285,7 +293,17 @@ ThreadSplit MakeThreadSplit(const Model& m) {
     split.part1_begin = b;
   }
   KeepPartsWhole(split);
-  if (m.solver.threads == 2 && split.part0_end < nv) {
+  if (paired && split.part0_end < nv) {
+    // part 1's band is the half turn of part 0's, so that its chains pair with part 0's
+    // (MakePairedSweeps checks that the mesh has the same half turn)
+    if (FindBand(reach, 0, split.part0_end, a, b, 4)) {
+      split.chain_a_end[0] = a;
+      split.chain_b_begin[0] = b;
+      split.chain_a_end[1] = nv - b;
+      split.chain_b_begin[1] = nv - a;
+      split.band_step[1] = -1;
+    }
+  } else if (m.solver.threads == 2 && split.part0_end < nv) {
     for (int p = 0; p < 2; ++p) {
       const auto [begin, end] = split.Part(p, nv);
       if (FindBand(reach, begin, end, a, b)) {
@@ -410,7 +428,10 @@ Result<Model> Compile(const SceneSpec& spec) {
     const CurvatureOperators ops = MakeCurvatureOperators(m);
     m.bending = ToScalarCsr(BendingHessian(m, ops, *spec.material.bend));
   }
-  m.split = MakeThreadSplit(m);
+  // the paired sweeps where the options ask for them and the split's rows pair up
+  const bool paired = internal::WantsPairedSweeps(m);
+  m.split = MakeThreadSplit(m, paired);
+  if (paired && !internal::MakePairedSweeps(m, m.paired)) m.split = MakeThreadSplit(m, false);
   return m;
 }
 

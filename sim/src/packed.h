@@ -128,6 +128,14 @@ FABRIC_INLINE void Store3(double* d, V4 v) noexcept {
   _mm_store_sd(d + 2, v.hi);
 #endif
 }
+// the four lanes as floats (the paired sweeps' blocks, sim/src/pcg_paired.cc)
+FABRIC_INLINE void StoreFloats(float* f, V4 v) noexcept {
+#if defined(__AVX__)
+  _mm_storeu_ps(f, _mm256_cvtpd_ps(v));
+#else
+  for (int k = 0; k < 4; ++k) f[k] = static_cast<float>(v[k]);
+#endif
+}
 // v with its last lane zero
 FABRIC_INLINE V4 ZeroLast(V4 v) noexcept {
 #if defined(__AVX__)

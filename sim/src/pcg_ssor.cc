@@ -30,6 +30,7 @@
 #include <cmath>
 
 #include "packed.h"
+#include "paired_sweeps.h"
 #include "parallel.h"
 #include "pcg_start.h"
 #include "system.h"
@@ -172,7 +173,8 @@ struct Chain {
 };
 FABRIC_INLINE int ForwardRowOf(const Chain& c, int k) noexcept { return c.first + c.step * k; }
 FABRIC_INLINE int BackwardRowOf(const Chain& c, int k) noexcept { return c.first + c.step * (c.n - 1 - k); }
-// A part's rows (Model::split): chain A ascending, chain B descending, then its band ascending
+// A part's rows (Model::split): chain A ascending, chain B descending, then its band
+// (ThreadSplit::band_step)
 struct PartChains {
   Chain a, b, band;
 };
@@ -180,7 +182,8 @@ PartChains ChainsOf(const Model& model, int part) noexcept {
   const ThreadSplit& split = model.split;
   const auto [begin, end] = split.Part(part, model.num_vertices);
   const int a = split.chain_a_end[part], b = split.chain_b_begin[part];
-  return PartChains{Chain{begin, 1, a - begin}, Chain{end - 1, -1, end - b}, Chain{a, 1, b - a}};
+  const Chain band = split.band_step[part] > 0 ? Chain{a, 1, b - a} : Chain{b - 1, -1, b - a};
+  return PartChains{Chain{begin, 1, a - begin}, Chain{end - 1, -1, end - b}, band};
 }
 
 // Runs the rows of one part, or of both parts in one loop, a row of each in turn: a sweep is a
@@ -409,6 +412,12 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   StartPlane c;
   if (plane && BestInPlane(model, state, dv, q, direction, a_direction, b0, t, c)) {
     MoveToPlane(model, state, c, dv, q, direction, a_direction, b0, t);
+  }
+  if (model.paired.enabled) {
+    SolveStats stats;
+    stats.plane = plane;
+    stats.poor_start = poor;
+    return PairedIterations(model, state, t, b0, dv, stats, max_iterations);
   }
   for (int i = 0; i < nv; ++i) Store(p[i], Load3(b0.data() + 3 * i));
   // r̃ = E⁻¹ r, and r̃ of the zero guess into u: δ0 = b'' M⁻¹ b'

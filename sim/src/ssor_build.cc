@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "packed.h"
+#include "paired_sweeps.h"
 #include "parallel.h"
 #include "system.h"
 
@@ -116,22 +117,39 @@ FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_
 // The blocks of row i of the forward stream: A_ij = c_m K_ij + c_b K_b,ij I, row r at
 // data() + 4 r. The stored block of (i, j) holds the columns of K_ij where i < j, so its rows are
 // the transpose; where i > j it holds those of K_ji, and the columns of K_ji are the rows of
-// A_ij = K_jiᵀ.
+// A_ij = K_jiᵀ. With the paired sweeps also as floats, where PairedSweeps::float_dest says.
+// Where the float copies go (PairedSweeps::float_dest, as raw pointers: reached through the
+// model they were reloaded at every slot); floats is null without the paired sweeps
+struct FloatCopies {
+  const int* start;
+  const int* dest;
+  const int* stride;
+  float* floats;
+};
+
 void FillSweepBlocks(const SweepStream& forward, int i, const State& state, double cm, bool bending,
-                     std::vector<PackedBlock>& out) noexcept {
+                     const FloatCopies& copies, std::vector<PackedBlock>& out) noexcept {
   const SweepRow r = forward.rows[i];
   for (int k = r.block_begin; k < r.block_end; ++k) {
     const double* d = state.stiffness_blocks[forward.block_source[k]].data();
     const double kb = bending ? state.bending_coeff * forward.block_bending[k] : 0.0;
-    double* a = out[k].data();
+    V4 rows[3];
     if (4 * i < forward.block_col[k]) {
-      Store(a, cm * V4{d[0], d[4], d[8], 0.0} + V4{kb, 0.0, 0.0, 0.0});
-      Store(a + 4, cm * V4{d[1], d[5], d[9], 0.0} + V4{0.0, kb, 0.0, 0.0});
-      Store(a + 8, cm * V4{d[2], d[6], d[10], 0.0} + V4{0.0, 0.0, kb, 0.0});
+      rows[0] = cm * V4{d[0], d[4], d[8], 0.0} + V4{kb, 0.0, 0.0, 0.0};
+      rows[1] = cm * V4{d[1], d[5], d[9], 0.0} + V4{0.0, kb, 0.0, 0.0};
+      rows[2] = cm * V4{d[2], d[6], d[10], 0.0} + V4{0.0, 0.0, kb, 0.0};
     } else {
-      Store(a, cm * Load(d) + V4{kb, 0.0, 0.0, 0.0});
-      Store(a + 4, cm * Load(d + 4) + V4{0.0, kb, 0.0, 0.0});
-      Store(a + 8, cm * Load(d + 8) + V4{0.0, 0.0, kb, 0.0});
+      rows[0] = cm * Load(d) + V4{kb, 0.0, 0.0, 0.0};
+      rows[1] = cm * Load(d + 4) + V4{0.0, kb, 0.0, 0.0};
+      rows[2] = cm * Load(d + 8) + V4{0.0, 0.0, kb, 0.0};
+    }
+    double* a = out[k].data();
+    for (int row = 0; row < 3; ++row) Store(a + 4 * row, rows[row]);
+    if (!copies.floats) continue;
+    for (int at = copies.start[k]; at < copies.start[k + 1]; ++at) {
+      float* f = copies.floats + copies.dest[at];
+      const int stride = copies.stride[at];
+      for (int row = 0; row < 3; ++row) StoreFloats(f + stride * row, rows[row]);
     }
   }
 }
@@ -144,10 +162,13 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   const double cm = state.membrane_coeff;
   const bool bending = model.components.bending;
   bool ok[2] = {true, true};
+  const PairedSweeps& paired = model.paired;
+  const FloatCopies copies{paired.float_dest_start.data(), paired.float_dest.data(), paired.float_stride.data(),
+                           paired.enabled ? state.paired_blocks.data() : nullptr};
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
     // the sweep blocks of these rows, A_ij = c_m K_ij + c_b K_b,ij I as its rows
     for (int i = begin; i < end; ++i) {
-      FillSweepBlocks(model.split.forward, i, state, cm, bending, state.sweep_blocks);
+      FillSweepBlocks(model.split.forward, i, state, cm, bending, copies, state.sweep_blocks);
     }
     // the free rows four at a time (BuildFreeRows4), whatever lies between them
     int lanes[4], queued = 0;
@@ -203,6 +224,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
     }
     for (int m = 0; m < queued; ++m) free_row(lanes[m]);
   });
+  if (model.paired.enabled) FillPairedBlocks(model, state);
   return ok[0] && ok[1];
 }
 

@@ -65,6 +65,13 @@ State MakeState(const Model& model) {
     s.ssor_diag.assign(nv, PackedBlock::Zero());
     s.sweep_blocks.assign(model.split.forward.block_col.size(), PackedBlock::Zero());
     for (auto* v : {&s.ssor_r, &s.ssor_p, &s.ssor_u, &s.ssor_t}) v->assign(nv, Packed3::Zero());
+    if (model.paired.enabled) {
+      s.paired_blocks.assign(24 * model.paired.num_pair_blocks + 12 * model.paired.num_single_blocks, 0.0f);
+      for (auto* v : {&s.paired_precond, &s.paired_diag}) v->assign(12 * nv, 0.0f);
+      for (auto* v : {&s.paired_r, &s.paired_p, &s.paired_t, &s.paired_u, &s.paired_y, &s.paired_src, &s.paired_src2}) {
+        v->assign(4 * nv, 0.0f);
+      }
+    }
   }
   s.pcg_r = Eigen::VectorXd::Zero(n);
   s.pcg_c = Eigen::VectorXd::Zero(n);

@@ -14,9 +14,12 @@
 namespace fabric::sim {
 namespace {
 
-void ExpectNoAllocationOverAThousandSteps(int threads) {
+// paired: at the real-time tolerance 1e-3 on one thread, which runs the paired single-precision
+// sweeps (PairedSweeps in model.h)
+void ExpectNoAllocationOverAThousandSteps(int threads, bool paired = false) {
   auto spec = testing::GridScene(0.2, 0.2, 16, 16, testing::ClothMaterial(true));
   spec.solver.threads = threads;
+  if (paired) spec.solver.tolerance = 1e-3;
   PinGridEdges(spec, {GridEdge::kYPlus, GridEdge::kXMinus});
   spec.material.damping = {0.001, 0.001};
   // a fingertip pressing in and stroking, so the contact code runs too
@@ -26,6 +29,7 @@ void ExpectNoAllocationOverAThousandSteps(int threads) {
   finger.path = {{0.0, {0.1, 0.1, 0.01}}, {0.3, {0.1, 0.1, -0.01}}, {1.0, {0.15, 0.1, -0.01}}};
   spec.fingers = {finger};
   const Model m = testing::CompileOrDie(spec);
+  EXPECT_EQ(m.paired.enabled, paired);
   State s = MakeState(m);
   fabric::testing::StartCountingAllocations();
   long contact_steps = 0;
@@ -41,6 +45,9 @@ void ExpectNoAllocationOverAThousandSteps(int threads) {
 }
 
 TEST(Allocation, StepAllocatesNothingOverAThousandSteps) { ExpectNoAllocationOverAThousandSteps(1); }
+TEST(Allocation, StepWithThePairedSweepsAllocatesNothingOverAThousandSteps) {
+  ExpectNoAllocationOverAThousandSteps(1, true);
+}
 
 // the second thread's work (the counter sees every thread's allocations) and its hand-offs
 TEST(Allocation, TwoThreadStepAllocatesNothingOverAThousandSteps) { ExpectNoAllocationOverAThousandSteps(2); }

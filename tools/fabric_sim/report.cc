@@ -45,7 +45,8 @@ nlohmann::json BuildReport(const std::string& scene_path, const sim::Model& mode
               {"tolerance", model.solver.tolerance},
               {"max_iterations", model.solver.max_iterations},
               {"preconditioner", sim::ToString(model.solver.preconditioner)},
-              {"ssor_omega", model.solver.ssor_omega}};
+              {"ssor_omega", model.solver.ssor_omega},
+              {"single_precision_sweeps", model.paired.enabled}};
   r["step_time_us"] = {
       {"median", Percentile(summary.step_us, 50)},
       {"p99", Percentile(summary.step_us, 99)},

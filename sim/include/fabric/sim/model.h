@@ -121,6 +121,9 @@ struct ThreadSplit {
   // the PCG tolerance.
   int chain_a_end[2] = {0, 0};
   int chain_b_begin[2] = {0, 0};
+  // the direction the forward sweep takes through part p's band: 1 ascending, or -1 descending
+  // (part 1's under the paired sweeps, whose band pairs with part 0's turned half a turn)
+  int band_step[2] = {1, 1};
   // part p's vertex range: [0, part0_end) or [part1_begin, num_vertices)
   struct Range {
     int begin, end;
@@ -144,6 +147,54 @@ struct ThreadSplit {
   std::vector<TriangleLanes> lanes;
   int lanes_part0_end = 0;
   int lanes_part1_end = 0;
+};
+
+// The SSOR sweeps in single precision, two rows in the eight lanes of one AVX register (where
+// SolverOptions::single_precision_sweeps applies: one thread, an SSOR tolerance of at least
+// kSinglePrecisionTolerance, and a mesh whose vertex i and vertex nv - 1 - i, its partner, have
+// the same neighbours turned half a turn, as a grid numbered row by row has). Vertex i < nv / 2
+// and its partner share pair i: their packed vectors are pair i's eight floats, i's first. The
+// sweeps run in the order of ThreadSplit (one thread, each part cut by its band): part 0's chain
+// A with part 1's chain B as one chain of pairs, part 0's chain B with part 1's chain A as
+// another (the partners of one chain's rows are the other's, row by row), the two run a row of
+// each in turn; then the two bands as a third; then the separator, a vertex a row.
+struct PairedSweeps {
+  bool enabled = false;
+  struct Chain {
+    int first = 0, step = 1, n = 0;  // forward order: first + step k, k < n
+  };
+  // of the pairs' first vertices (each below nv / 2): the two chains, a row of each in turn,
+  // then the bands (part 0's, ascending, with part 1's, descending)
+  Chain pair_chains[3];
+  Chain separator;  // its rows one vertex at a time
+  struct Row {
+    int slot_begin = 0, slot_end = 0, bending_begin = 0, bending_end = 0;
+    bool swaps = false;  // a pair row with a slot whose pair holds the neighbour second
+  };
+  // A row's slots in the forward and in the backward sweep: of a pair by its first vertex, of a
+  // single row by its vertex (nv each)
+  std::vector<Row> forward, backward;
+  // pair rows' slots: the float offset of the neighbour's pair (8 x its index), whether that
+  // pair holds the neighbour second (its halves then swap), and the pair block (both rows' 3x3
+  // blocks as three rows of eight floats: row r of the first vertex's, then of its partner's)
+  std::vector<int> pair_col, pair_block;
+  std::vector<std::uint8_t> pair_swap;
+  std::vector<int> pair_bending_col;
+  std::vector<std::uint8_t> pair_bending_swap;
+  std::vector<float> pair_bending_value;  // K_b(i, j) four times, then the partner's: 8 an entry
+  // single rows' slots: the float offset of the neighbour's four floats (VertexOffset) and the
+  // single block (the block's rows, four floats each)
+  std::vector<int> single_col, single_block;
+  std::vector<int> single_bending_col;
+  std::vector<float> single_bending_value;
+  // The float blocks (State::paired_blocks): the pair blocks, 24 floats each, then the single
+  // blocks, 12 each. BuildSsor writes each forward slot k of ThreadSplit::forward (a sweep block)
+  // also as floats, its rows at float_dest[d] + r float_stride[d] for d in [float_dest_start[k],
+  // float_dest_start[k + 1]) (a pair block's half, or a single block).
+  int num_pair_blocks = 0, num_single_blocks = 0;
+  std::vector<int> float_dest_start, float_dest, float_stride;
+  // vertex v's four floats in a paired vector: in pair v (first) or pair nv - 1 - v (second)
+  static int VertexOffset(int v, int nv) noexcept { return 2 * v < nv ? 8 * v : 8 * (nv - 1 - v) + 4; }
 };
 
 // Which force terms and features a model was built with: a scene pays only for these.
@@ -179,6 +230,7 @@ struct Model {
   // in N/m. Empty (no rows) when the scene has no bending.
   ScalarCsr bending;
   ThreadSplit split;
+  PairedSweeps paired;
 
   std::vector<FingerSpec> fingers;     // fingertip spheres (empty: no contact code runs)
 

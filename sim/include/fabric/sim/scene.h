@@ -57,6 +57,11 @@ struct SolverOptions {
   // than it takes to stop the vertex against the finger) are let go within the step and the
   // step is solved again (contact.h). Off: they are let go only for the next step.
   bool release_pulling_contacts = true;
+  // The SSOR sweeps in single precision where that is as accurate (PairedSweeps in model.h): a
+  // solve on one thread at a tolerance of at least kSinglePrecisionTolerance, on a mesh whose
+  // numbering pairs its vertices. The right-hand side, the residual of the start and the
+  // solution are double either way.
+  bool single_precision_sweeps = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -67,6 +72,11 @@ struct SolverOptions {
 // 64² and 1.8 at 128² (bench/README.md), and between those sizes this interpolates linearly
 // in log(sqrt(vertices)), keeping the end values outside them.
 double DefaultSsorOmega(int vertices) noexcept;
+
+// The tightest PCG tolerance at which SolverOptions::single_precision_sweeps applies: a float's
+// 24 bits keep the preconditioned residual's recurrence within a few 1e-7 of the initial residual
+// over the iterations a real-time solve takes, a thousandth of this tolerance.
+inline constexpr double kSinglePrecisionTolerance = 1e-4;
 
 struct SceneSpec {
   TriangleMesh mesh;

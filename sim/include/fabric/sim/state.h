@@ -144,6 +144,11 @@ struct State {
   // SweepStream, each as its three rows (row r at data() + 4 r), made by BuildSsor
   std::vector<PackedBlock> sweep_blocks;
   std::vector<Packed3> ssor_r, ssor_p, ssor_u, ssor_t;  // (nv)
+  // The paired sweeps' operands in floats (PairedSweeps in model.h; empty without them): the
+  // blocks of its pair and then its single slots, P_i and G_i paired (24 floats a pair), made by
+  // BuildSsor with the double ones, and the PCG's vectors in the paired layout (4 nv floats each)
+  std::vector<float> paired_blocks, paired_precond, paired_diag;
+  std::vector<float> paired_r, paired_p, paired_t, paired_u, paired_y, paired_src, paired_src2;
 
   // fingertips, one per model finger (all empty in a scene without fingers)
   std::vector<FingerState> fingers;
