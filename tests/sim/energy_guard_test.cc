@@ -125,8 +125,13 @@ TEST(EnergyGuard, RescuesASliverMeshAtThePcgCap) {
   // 40 the PCG's start in the plane of the last two steps keeps it stable, at 30 it grows by 0.7 %):
   // the residual of each capped solve works on the cloth and the energy runs away
   const SceneSpec spec = bench::BadMeshCell(1e-5, false, kTolerance, 20);
-  const CellRun unguarded = RunSpec(spec, 150, false);
-  EXPECT_GT(unguarded.max_growth, 1.0) << "the reproduction no longer blows up";
+  // The reproduction, in double sweeps; the single-precision ones (the default at this
+  // tolerance) leave the capped solves another residual, and the energy runs away less far:
+  // 1.2 m g L against 2.1 in the release build, 0.89 in the debug one (21-12-2026)
+  SceneSpec double_sweeps = spec;
+  double_sweeps.solver.single_precision_sweeps = false;
+  EXPECT_GT(RunSpec(double_sweeps, 150, false).max_growth, 1.0) << "the reproduction no longer blows up";
+  EXPECT_GT(RunSpec(spec, 150, false).max_growth, 10 * kBenchLimit) << "nor in single-precision sweeps";
   State s;
   const CellRun guarded = RunSpec(spec, 150, true, &s);
   EXPECT_GT(Corrected(guarded), 0);
