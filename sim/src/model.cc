@@ -266,8 +266,12 @@ void KeepPartsWhole(ThreadSplit& split) {
 // mesh numbered so that no narrow band exists, or a tiny one, keeps everything in part 0:
 // correct, at the speed of one sweep chain. On two threads each part is cut by its own band
 // where that is narrow (ThreadSplit::chain_a_end); so is each part for the paired sweeps on one
-// thread (`paired`), where a band up to a quarter of its part still pays: its rows run single
-// while the two chains around it run as a second chain of pairs.
+// thread (`paired`) up to kPairedCutVertices, with a band up to a quarter of its part, so that
+// they have two chains of pairs to overlap. (On the figure-8 scene, alternated against the uncut
+// order: at 32² 7.3 iterations a step against 7.1, and the step's median 2 % and its p99.9 9 %
+// shorter; at 64² the same step; at 128² 32.6 iterations against 27.0 and the step 9 % longer.)
+constexpr int kPairedCutVertices = 64 * 64;
+
 ThreadSplit MakeThreadSplit(const Model& m, bool paired) {
   const int nv = m.num_vertices;
   ThreadSplit split;
@@ -293,7 +297,7 @@ ThreadSplit MakeThreadSplit(const Model& m, bool paired) {
     split.part1_begin = b;
   }
   KeepPartsWhole(split);
-  if (paired && split.part0_end < nv) {
+  if (paired && nv <= kPairedCutVertices && split.part0_end < nv) {
     // part 1's band is the half turn of part 0's, so that its chains pair with part 0's
     // (MakePairedSweeps checks that the mesh has the same half turn)
     if (FindBand(reach, 0, split.part0_end, a, b, 4)) {
