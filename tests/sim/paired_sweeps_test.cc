@@ -46,6 +46,12 @@ TEST(PairedSweeps, PairTheRowsOfAGridNumberedRowByRow) {
   for (int k = 0; k < m.paired.separator.n; ++k) ++seen[m.paired.separator.first + k];
   EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; }));
   EXPECT_EQ(m.paired.float_dest_start.size(), s.forward.block_col.size() + 1);
+  // above 64² the parts stay whole (one chain of pairs and the separator)
+  const Model big = testing::CompileOrDie(FigureEight(66));
+  ASSERT_TRUE(big.paired.enabled);
+  EXPECT_EQ(big.split.chain_a_end[0], big.split.part0_end);
+  EXPECT_EQ(big.paired.pair_chains[0].n, big.split.part0_end);
+  EXPECT_EQ(big.paired.pair_chains[1].n + big.paired.pair_chains[2].n, 0);
 }
 
 TEST(PairedSweeps, ApplyOnlyWhereTheyAreAsAccurateAndTheMeshPairsUp) {
