@@ -1,6 +1,6 @@
 // The SSOR PCG's iterations on the paired sweeps (paired_sweeps.h): the same preconditioner and
 // the same recurrences as pcg_ssor.cc, in floats, pair rows of eight lanes (a vertex and its
-// partner) and single rows of four (the bands and the separator).
+// partner) and single rows of four (the separator's).
 
 #include <algorithm>
 #include <cmath>
@@ -147,7 +147,7 @@ FABRIC_INLINE void PairSums(const View& v, const PairedSweeps::Row& r, const flo
   }
 }
 
-// the same over a single row (a band's or the separator's)
+// the same over a single row (the separator's)
 template <bool kBending, bool kBackward, int kN>
 FABRIC_INLINE void SingleSums(const View& v, const PairedSweeps::Row& r, const float* const (&x)[kN],
                               F4 (&sum)[kN]) noexcept {
