@@ -138,5 +138,36 @@ TEST(PairedSweeps, SolveTheStepAsTheDoubleSweepsOfTheSameOrderDo) {
   EXPECT_LT(worst_paired, worst_plain + 1e-4);
 }
 
+// One thread (the paired single-precision sweeps, each part cut) and two (double sweeps, the
+// parts whole) are two SSORs, so after 300 steps of the press and stroke they agree to the PCG
+// tolerance's effect (1e-3 of the fingertip's 1 cm press; measured 1.65e-5 m), all of it the
+// sweep order's: the same order in double sweeps (the model's copy with them off) agrees with
+// the paired run to a float's rounding (measured 5e-9 m).
+TEST(PairedSweeps, OneThreadAgreesWithTwoToThePcgTolerance) {
+  auto run = [](int threads, bool paired_off = false) {
+    SceneSpec spec = FigureEight(32);
+    spec.solver.threads = threads;
+    Model m = testing::CompileOrDie(spec);
+    EXPECT_EQ(m.paired.enabled, threads == 1);
+    if (paired_off) m.paired.enabled = false;
+    State s = MakeState(m);
+    for (int k = 0; k < 300; ++k) {
+      SetFingersFromPaths(m, s);
+      EXPECT_FALSE(Rejected(Step(m, s)));
+    }
+    return s;
+  };
+  const State one = run(1), one_double = run(1, true), two = run(2);
+  const double order = (one_double.x - two.x).cwiseAbs().maxCoeff();
+  const double precision = (one.x - one_double.x).cwiseAbs().maxCoeff();
+  std::printf("after 300 steps: one thread (paired) against two %.3g m; paired against the same order in "
+              "double sweeps %.3g m\n",
+              (one.x - two.x).cwiseAbs().maxCoeff(), precision);
+  EXPECT_LT((one.x - two.x).cwiseAbs().maxCoeff(), 5e-5);  // m: 5 x 1e-3 of 1 cm
+  EXPECT_LT(precision, 1e-7);                              // m
+  EXPECT_GT(order, 10 * precision);  // the difference is the order's, not the precision's
+  EXPECT_EQ(one.contact_vertices.size(), two.contact_vertices.size());
+}
+
 }  // namespace
 }  // namespace fabric::sim
