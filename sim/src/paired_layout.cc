@@ -128,19 +128,16 @@ class LayoutBuilder {
   void MakeFloatDestinations() {
     out_.num_pair_blocks = static_cast<int>(pair_sources_.size());
     out_.num_single_blocks = static_cast<int>(single_sources_.size());
-    std::vector<std::vector<std::pair<int, int>>> dest(m_.split.forward.block_col.size());
+    std::vector<std::vector<int>> dest(m_.split.forward.block_col.size());
     for (int b = 0; b < out_.num_pair_blocks; ++b) {
-      dest[pair_sources_[b].first].push_back({24 * b, 8});
-      dest[pair_sources_[b].second].push_back({24 * b + 4, 8});
+      dest[pair_sources_[b].first].push_back(24 * b);
+      dest[pair_sources_[b].second].push_back(24 * b + 4);
     }
     const int singles = 24 * out_.num_pair_blocks;
-    for (int b = 0; b < out_.num_single_blocks; ++b) dest[single_sources_[b]].push_back({singles + 12 * b, 4});
+    for (int b = 0; b < out_.num_single_blocks; ++b) dest[single_sources_[b]].push_back(singles + 12 * b);
     out_.float_dest_start.assign(1, 0);
     for (const auto& d : dest) {
-      for (const auto& [offset, stride] : d) {
-        out_.float_dest.push_back(offset);
-        out_.float_stride.push_back(stride);
-      }
+      out_.float_dest.insert(out_.float_dest.end(), d.begin(), d.end());
       out_.float_dest_start.push_back(static_cast<int>(out_.float_dest.size()));
     }
   }

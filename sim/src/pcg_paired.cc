@@ -68,121 +68,136 @@ View ViewOf(const Model& model, const State& state) noexcept {
 // vertex v's P (or G) in a paired block array: its pair's 24 floats, its half
 FABRIC_INLINE int BlockOffset(int v, int nv) noexcept { return 2 * v < nv ? 24 * v : 24 * (nv - 1 - v) + 4; }
 
-// A pair's neighbour vector, its halves swapped where the pair holds the neighbour second
-FABRIC_INLINE F8 LoadPair(const float* x, int col, bool swap) noexcept {
-  const F8 v = _mm256_loadu_ps(x + col);
-  return swap ? _mm256_permute2f128_ps(v, v, 1) : v;
-}
+// The two kinds of row as one code: a pair row's eight floats (a vertex and its partner) and a
+// single row's four, with their slots and blocks in the View and their registers' operations
+struct PairLanes {
+  using V = F8;
+  static constexpr int kWidth = 8;  // floats a vector, a row of a block, a bending value
+  FABRIC_INLINE static V Zero() noexcept { return _mm256_setzero_ps(); }
+  FABRIC_INLINE static V Load(const float* f) noexcept { return _mm256_loadu_ps(f); }
+  FABRIC_INLINE static void Store(float* f, V v) noexcept { _mm256_storeu_ps(f, v); }
+  FABRIC_INLINE static V Set(float s) noexcept { return _mm256_set1_ps(s); }
+  FABRIC_INLINE static V Add(V a, V b) noexcept { return _mm256_add_ps(a, b); }
+  FABRIC_INLINE static V Sub(V a, V b) noexcept { return _mm256_sub_ps(a, b); }
+  FABRIC_INLINE static V Mul(V a, V b) noexcept { return _mm256_mul_ps(a, b); }
+  FABRIC_INLINE static V Fma(V a, V b, V c) noexcept { return _mm256_fmadd_ps(a, b, c); }
+  FABRIC_INLINE static V Fnma(V a, V b, V c) noexcept { return _mm256_fnmadd_ps(a, b, c); }
+  FABRIC_INLINE static V Hadd(V a, V b) noexcept { return _mm256_hadd_ps(a, b); }
+  template <int kLane>  // component kLane of each half in all its lanes
+  FABRIC_INLINE static V Lane(V x) noexcept {
+    return _mm256_permute_ps(x, kLane * 0x55);
+  }
+  // a neighbour's pair, its halves swapped where the pair holds the neighbour second
+  FABRIC_INLINE static V Neighbour(const float* x, int col, bool swap) noexcept {
+    const V v = Load(x + col);
+    return swap ? _mm256_permute2f128_ps(v, v, 1) : v;
+  }
+  FABRIC_INLINE static const int* Cols(const View& v) noexcept { return v.pair_col; }
+  FABRIC_INLINE static const int* Blocks(const View& v) noexcept { return v.pair_block; }
+  FABRIC_INLINE static const float* BlockFloats(const View& v) noexcept { return v.pair_blocks; }
+  FABRIC_INLINE static const std::uint8_t* Swaps(const View& v) noexcept { return v.pair_swap; }
+  FABRIC_INLINE static const int* BendingCols(const View& v) noexcept { return v.pair_bending_col; }
+  FABRIC_INLINE static const float* BendingValues(const View& v) noexcept { return v.pair_bending_value; }
+  FABRIC_INLINE static const std::uint8_t* BendingSwaps(const View& v) noexcept { return v.pair_bending_swap; }
+};
+struct SingleLanes {
+  using V = F4;
+  static constexpr int kWidth = 4;
+  FABRIC_INLINE static V Zero() noexcept { return _mm_setzero_ps(); }
+  FABRIC_INLINE static V Load(const float* f) noexcept { return _mm_loadu_ps(f); }
+  FABRIC_INLINE static void Store(float* f, V v) noexcept { _mm_storeu_ps(f, v); }
+  FABRIC_INLINE static V Set(float s) noexcept { return _mm_set1_ps(s); }
+  FABRIC_INLINE static V Add(V a, V b) noexcept { return _mm_add_ps(a, b); }
+  FABRIC_INLINE static V Sub(V a, V b) noexcept { return _mm_sub_ps(a, b); }
+  FABRIC_INLINE static V Mul(V a, V b) noexcept { return _mm_mul_ps(a, b); }
+  FABRIC_INLINE static V Fma(V a, V b, V c) noexcept { return _mm_fmadd_ps(a, b, c); }
+  FABRIC_INLINE static V Fnma(V a, V b, V c) noexcept { return _mm_fnmadd_ps(a, b, c); }
+  FABRIC_INLINE static V Hadd(V a, V b) noexcept { return _mm_hadd_ps(a, b); }
+  template <int kLane>
+  FABRIC_INLINE static V Lane(V x) noexcept {
+    return _mm_permute_ps(x, kLane * 0x55);
+  }
+  FABRIC_INLINE static V Neighbour(const float* x, int col, bool) noexcept { return Load(x + col); }
+  FABRIC_INLINE static const int* Cols(const View& v) noexcept { return v.single_col; }
+  FABRIC_INLINE static const int* Blocks(const View& v) noexcept { return v.single_block; }
+  FABRIC_INLINE static const float* BlockFloats(const View& v) noexcept { return v.single_blocks; }
+  FABRIC_INLINE static const std::uint8_t* Swaps(const View&) noexcept { return nullptr; }
+  FABRIC_INLINE static const int* BendingCols(const View& v) noexcept { return v.single_bending_col; }
+  FABRIC_INLINE static const float* BendingValues(const View& v) noexcept { return v.single_bending_value; }
+  FABRIC_INLINE static const std::uint8_t* BendingSwaps(const View&) noexcept { return nullptr; }
+};
 
 // (a0·x, a1·x, a2·x, 0) in each half, from the lane-wise products of the three rows
-FABRIC_INLINE F8 RowDots(F8 c0, F8 c1, F8 c2) noexcept {
-  return _mm256_hadd_ps(_mm256_hadd_ps(c0, c1), _mm256_hadd_ps(c2, _mm256_setzero_ps()));
-}
-FABRIC_INLINE F4 RowDots(F4 c0, F4 c1, F4 c2) noexcept {
-  return _mm_hadd_ps(_mm_hadd_ps(c0, c1), _mm_hadd_ps(c2, _mm_setzero_ps()));
+template <typename L>
+FABRIC_INLINE typename L::V RowDots(typename L::V c0, typename L::V c1, typename L::V c2) noexcept {
+  return L::Hadd(L::Hadd(c0, c1), L::Hadd(c2, L::Zero()));
 }
 
-// a 3x3 block (three columns) times w, in each half
-FABRIC_INLINE F8 TimesPair(const float* b, F8 w) noexcept {
-  const F8 s = _mm256_mul_ps(_mm256_loadu_ps(b), _mm256_permute_ps(w, 0x00));
-  const F8 t = _mm256_fmadd_ps(_mm256_loadu_ps(b + 8), _mm256_permute_ps(w, 0x55), s);
-  return _mm256_fmadd_ps(_mm256_loadu_ps(b + 16), _mm256_permute_ps(w, 0xAA), t);
-}
-FABRIC_INLINE F4 TimesSingle(const float* b, F4 w) noexcept {
-  const F4 s = _mm_mul_ps(_mm_loadu_ps(b), _mm_permute_ps(w, 0x00));
-  const F4 t = _mm_fmadd_ps(_mm_loadu_ps(b + 8), _mm_permute_ps(w, 0x55), s);
-  return _mm_fmadd_ps(_mm_loadu_ps(b + 16), _mm_permute_ps(w, 0xAA), t);
+// a 3x3 block of the paired P or G (three columns, 8 floats apart) times w, in each half
+template <typename L>
+FABRIC_INLINE typename L::V Times(const float* b, typename L::V w) noexcept {
+  const typename L::V s = L::Mul(L::Load(b), L::template Lane<0>(w));
+  const typename L::V t = L::Fma(L::Load(b + 8), L::template Lane<1>(w), s);
+  return L::Fma(L::Load(b + 16), L::template Lane<2>(w), t);
 }
 
-// Σ A_ij x_j over a pair row (both halves), for kN vectors at once, as RowSums in pcg_ssor.cc:
-// a forward slot's block is A_ij's rows, a backward slot's the rows of A_ji, A_ij's columns
-template <bool kBending, bool kBackward, bool kSwap, int kN>
-FABRIC_INLINE void PairSumsOf(const View& v, const PairedSweeps::Row& r, const float* const (&x)[kN],
-                              F8 (&sum)[kN]) noexcept {
-  F8 c0[kN], c1[kN], c2[kN];
-  for (int n = 0; n < kN; ++n) c0[n] = c1[n] = c2[n] = _mm256_setzero_ps();
+// Σ A_ij x_j over a row (both halves of a pair row), for kN vectors at once, as RowSums in
+// pcg_ssor.cc: a forward slot's block is A_ij's rows, a backward slot's the rows of A_ji, A_ij's
+// columns. kSwap: the row reads a pair that holds its neighbour second (the pair rows beside the
+// separator; only they pay for the test).
+template <typename L, bool kBending, bool kBackward, bool kSwap, int kN>
+FABRIC_INLINE void RowSumsOf(const View& v, const PairedSweeps::Row& r, const float* const (&x)[kN],
+                             typename L::V (&sum)[kN]) noexcept {
+  using V = typename L::V;
+  constexpr int w = L::kWidth;
+  const int* cols = L::Cols(v);
+  const int* blocks = L::Blocks(v);
+  const float* floats = L::BlockFloats(v);
+  const std::uint8_t* swaps = L::Swaps(v);
+  V c0[kN], c1[kN], c2[kN];
+  for (int n = 0; n < kN; ++n) c0[n] = c1[n] = c2[n] = L::Zero();
   for (int s = r.slot_begin; s < r.slot_end; ++s) {
-    const float* a = v.pair_blocks + 24 * v.pair_block[s];
-    const F8 a0 = _mm256_loadu_ps(a), a1 = _mm256_loadu_ps(a + 8), a2 = _mm256_loadu_ps(a + 16);
+    const float* a = floats + 3 * w * blocks[s];
+    const V a0 = L::Load(a), a1 = L::Load(a + w), a2 = L::Load(a + 2 * w);
     for (int n = 0; n < kN; ++n) {
-      const F8 xj = LoadPair(x[n], v.pair_col[s], kSwap && v.pair_swap[s]);
+      const V xj = L::Neighbour(x[n], cols[s], kSwap && swaps[s]);
       if constexpr (kBackward) {
-        c0[n] = _mm256_fmadd_ps(a0, _mm256_permute_ps(xj, 0x00), c0[n]);
-        c1[n] = _mm256_fmadd_ps(a1, _mm256_permute_ps(xj, 0x55), c1[n]);
-        c2[n] = _mm256_fmadd_ps(a2, _mm256_permute_ps(xj, 0xAA), c2[n]);
+        c0[n] = L::Fma(a0, L::template Lane<0>(xj), c0[n]);
+        c1[n] = L::Fma(a1, L::template Lane<1>(xj), c1[n]);
+        c2[n] = L::Fma(a2, L::template Lane<2>(xj), c2[n]);
       } else {
-        c0[n] = _mm256_fmadd_ps(a0, xj, c0[n]);
-        c1[n] = _mm256_fmadd_ps(a1, xj, c1[n]);
-        c2[n] = _mm256_fmadd_ps(a2, xj, c2[n]);
+        c0[n] = L::Fma(a0, xj, c0[n]);
+        c1[n] = L::Fma(a1, xj, c1[n]);
+        c2[n] = L::Fma(a2, xj, c2[n]);
       }
     }
   }
   for (int n = 0; n < kN; ++n) {
-    sum[n] = kBackward ? _mm256_add_ps(_mm256_add_ps(c0[n], c1[n]), c2[n]) : RowDots(c0[n], c1[n], c2[n]);
+    sum[n] = kBackward ? L::Add(L::Add(c0[n], c1[n]), c2[n]) : RowDots<L>(c0[n], c1[n], c2[n]);
   }
   if constexpr (kBending) {
-    F8 bending[kN];
-    for (int n = 0; n < kN; ++n) bending[n] = _mm256_setzero_ps();
+    const int* bending_cols = L::BendingCols(v);
+    const float* values = L::BendingValues(v);
+    const std::uint8_t* bending_swaps = L::BendingSwaps(v);
+    V bending[kN];
+    for (int n = 0; n < kN; ++n) bending[n] = L::Zero();
     for (int s = r.bending_begin; s < r.bending_end; ++s) {
-      const F8 value = _mm256_loadu_ps(v.pair_bending_value + 8 * s);
+      const V value = L::Load(values + w * s);
       for (int n = 0; n < kN; ++n) {
-        bending[n] = _mm256_fmadd_ps(value, LoadPair(x[n], v.pair_bending_col[s], kSwap && v.pair_bending_swap[s]),
-                                     bending[n]);
+        bending[n] = L::Fma(value, L::Neighbour(x[n], bending_cols[s], kSwap && bending_swaps[s]), bending[n]);
       }
     }
-    const F8 cb = _mm256_set1_ps(v.bending_coeff);
-    for (int n = 0; n < kN; ++n) sum[n] = _mm256_fmadd_ps(cb, bending[n], sum[n]);
+    const V cb = L::Set(v.bending_coeff);
+    for (int n = 0; n < kN; ++n) sum[n] = L::Fma(cb, bending[n], sum[n]);
   }
 }
-
-// (the rows beside the separator read pairs that hold their neighbour second, and only they
-// pay for the test)
-template <bool kBending, bool kBackward, int kN>
-FABRIC_INLINE void PairSums(const View& v, const PairedSweeps::Row& r, const float* const (&x)[kN],
-                            F8 (&sum)[kN]) noexcept {
+template <typename L, bool kBending, bool kBackward, int kN>
+FABRIC_INLINE void RowSums(const View& v, const PairedSweeps::Row& r, const float* const (&x)[kN],
+                           typename L::V (&sum)[kN]) noexcept {
   if (r.swaps) {
-    PairSumsOf<kBending, kBackward, true, kN>(v, r, x, sum);
+    RowSumsOf<L, kBending, kBackward, true, kN>(v, r, x, sum);
   } else {
-    PairSumsOf<kBending, kBackward, false, kN>(v, r, x, sum);
-  }
-}
-
-// the same over a single row (the separator's)
-template <bool kBending, bool kBackward, int kN>
-FABRIC_INLINE void SingleSums(const View& v, const PairedSweeps::Row& r, const float* const (&x)[kN],
-                              F4 (&sum)[kN]) noexcept {
-  F4 c0[kN], c1[kN], c2[kN];
-  for (int n = 0; n < kN; ++n) c0[n] = c1[n] = c2[n] = _mm_setzero_ps();
-  for (int s = r.slot_begin; s < r.slot_end; ++s) {
-    const float* a = v.single_blocks + 12 * v.single_block[s];
-    const F4 a0 = _mm_loadu_ps(a), a1 = _mm_loadu_ps(a + 4), a2 = _mm_loadu_ps(a + 8);
-    for (int n = 0; n < kN; ++n) {
-      const F4 xj = _mm_loadu_ps(x[n] + v.single_col[s]);
-      if constexpr (kBackward) {
-        c0[n] = _mm_fmadd_ps(a0, _mm_permute_ps(xj, 0x00), c0[n]);
-        c1[n] = _mm_fmadd_ps(a1, _mm_permute_ps(xj, 0x55), c1[n]);
-        c2[n] = _mm_fmadd_ps(a2, _mm_permute_ps(xj, 0xAA), c2[n]);
-      } else {
-        c0[n] = _mm_fmadd_ps(a0, xj, c0[n]);
-        c1[n] = _mm_fmadd_ps(a1, xj, c1[n]);
-        c2[n] = _mm_fmadd_ps(a2, xj, c2[n]);
-      }
-    }
-  }
-  for (int n = 0; n < kN; ++n) {
-    sum[n] = kBackward ? _mm_add_ps(_mm_add_ps(c0[n], c1[n]), c2[n]) : RowDots(c0[n], c1[n], c2[n]);
-  }
-  if constexpr (kBending) {
-    F4 bending[kN];
-    for (int n = 0; n < kN; ++n) bending[n] = _mm_setzero_ps();
-    for (int s = r.bending_begin; s < r.bending_end; ++s) {
-      const F4 value = _mm_loadu_ps(v.single_bending_value + 4 * s);
-      for (int n = 0; n < kN; ++n) {
-        bending[n] = _mm_fmadd_ps(value, _mm_loadu_ps(x[n] + v.single_bending_col[s]), bending[n]);
-      }
-    }
-    const F4 cb = _mm_set1_ps(v.bending_coeff);
-    for (int n = 0; n < kN; ++n) sum[n] = _mm_fmadd_ps(cb, bending[n], sum[n]);
+    RowSumsOf<L, kBending, kBackward, false, kN>(v, r, x, sum);
   }
 }
 
@@ -198,80 +213,48 @@ struct Vectors {
   float* u2;
 };
 
-// The rows of the sweeps, for a pair (by its first vertex) and for a single vertex: the
-// backward row t_i = P_i (p_i - Σ_later A_ij t_j), p_i = z_i + β p_i first (kUpdate), adding
-// p_i ∘ t_i to dot; the forward row u_i = P_i (p_i - Σ_earlier A_ij u_j) - (2 - ω) t_i in an
-// iteration, adding p_i ∘ u_i to dot, or (kPair) u = E⁻¹ src and u2 = E⁻¹ src2.
+// The rows of the sweeps, of a pair (by its first vertex: its vector at 8 lo, its P at 24 lo)
+// or of a single vertex (L): the backward row t_i = P_i (p_i - Σ_later A_ij t_j), p_i = z_i +
+// β p_i first (kUpdate), adding p_i ∘ t_i to dot; the forward row u_i = P_i (p_i - Σ_earlier
+// A_ij u_j) - (2 - ω) t_i in an iteration, adding p_i ∘ u_i to dot, or (kPair) u = E⁻¹ src and
+// u2 = E⁻¹ src2.
 template <bool kBending>
 struct Rows {
   const View& v;
   const Vectors& x;
-  const F8 beta = _mm256_set1_ps(x.beta), two_minus_omega = _mm256_set1_ps(v.two_minus_omega);
 
-  template <bool kUpdate>
-  FABRIC_INLINE void BackwardPair(int lo, F8& dot) const noexcept {
-    const int at = 8 * lo;
-    F8 pi = _mm256_loadu_ps(x.p + at);
-    if constexpr (kUpdate) {
-      pi = _mm256_fmadd_ps(beta, pi, _mm256_loadu_ps(x.z + at));
-      _mm256_storeu_ps(x.p + at, pi);
-    }
-    F8 sum[1];
-    PairSums<kBending, true, 1>(v, v.backward[lo], {x.t}, sum);
-    const F8 ti = TimesPair(v.precond + 24 * lo, _mm256_sub_ps(pi, sum[0]));
-    _mm256_storeu_ps(x.t + at, ti);
-    dot = _mm256_fmadd_ps(pi, ti, dot);
-  }
-  template <bool kUpdate>
-  FABRIC_INLINE void BackwardSingle(int i, F4& dot) const noexcept {
+  template <typename L, bool kUpdate>
+  FABRIC_INLINE void Backward(int i, typename L::V& dot) const noexcept {
+    using V = typename L::V;
     const int at = PairedSweeps::VertexOffset(i, v.nv);
-    F4 pi = _mm_loadu_ps(x.p + at);
+    V pi = L::Load(x.p + at);
     if constexpr (kUpdate) {
-      pi = _mm_fmadd_ps(_mm256_castps256_ps128(beta), pi, _mm_loadu_ps(x.z + at));
-      _mm_storeu_ps(x.p + at, pi);
+      pi = L::Fma(L::Set(x.beta), pi, L::Load(x.z + at));
+      L::Store(x.p + at, pi);
     }
-    F4 sum[1];
-    SingleSums<kBending, true, 1>(v, v.backward[i], {x.t}, sum);
-    const F4 ti = TimesSingle(v.precond + BlockOffset(i, v.nv), _mm_sub_ps(pi, sum[0]));
-    _mm_storeu_ps(x.t + at, ti);
-    dot = _mm_fmadd_ps(pi, ti, dot);
+    V sum[1];
+    RowSums<L, kBending, true, 1>(v, v.backward[i], {x.t}, sum);
+    const V ti = Times<L>(v.precond + BlockOffset(i, v.nv), L::Sub(pi, sum[0]));
+    L::Store(x.t + at, ti);
+    dot = L::Fma(pi, ti, dot);
   }
-  template <bool kPair>
-  FABRIC_INLINE void ForwardPair(int lo, F8& dot) const noexcept {
-    const int at = 8 * lo;
-    const float* precond = v.precond + 24 * lo;
-    if constexpr (kPair) {
-      F8 sum[2];
-      PairSums<kBending, false, 2>(v, v.forward[lo], {x.u, x.u2}, sum);
-      _mm256_storeu_ps(x.u + at, TimesPair(precond, _mm256_sub_ps(_mm256_loadu_ps(x.src + at), sum[0])));
-      _mm256_storeu_ps(x.u2 + at, TimesPair(precond, _mm256_sub_ps(_mm256_loadu_ps(x.src2 + at), sum[1])));
-    } else {
-      F8 sum[1];
-      PairSums<kBending, false, 1>(v, v.forward[lo], {x.u}, sum);
-      const F8 pi = _mm256_loadu_ps(x.p + at);
-      const F8 ui = _mm256_fnmadd_ps(two_minus_omega, _mm256_loadu_ps(x.t + at),
-                                     TimesPair(precond, _mm256_sub_ps(pi, sum[0])));
-      _mm256_storeu_ps(x.u + at, ui);
-      dot = _mm256_fmadd_ps(pi, ui, dot);
-    }
-  }
-  template <bool kPair>
-  FABRIC_INLINE void ForwardSingle(int i, F4& dot) const noexcept {
+  template <typename L, bool kPair>
+  FABRIC_INLINE void Forward(int i, typename L::V& dot) const noexcept {
+    using V = typename L::V;
     const int at = PairedSweeps::VertexOffset(i, v.nv);
     const float* precond = v.precond + BlockOffset(i, v.nv);
     if constexpr (kPair) {
-      F4 sum[2];
-      SingleSums<kBending, false, 2>(v, v.forward[i], {x.u, x.u2}, sum);
-      _mm_storeu_ps(x.u + at, TimesSingle(precond, _mm_sub_ps(_mm_loadu_ps(x.src + at), sum[0])));
-      _mm_storeu_ps(x.u2 + at, TimesSingle(precond, _mm_sub_ps(_mm_loadu_ps(x.src2 + at), sum[1])));
+      V sum[2];
+      RowSums<L, kBending, false, 2>(v, v.forward[i], {x.u, x.u2}, sum);
+      L::Store(x.u + at, Times<L>(precond, L::Sub(L::Load(x.src + at), sum[0])));
+      L::Store(x.u2 + at, Times<L>(precond, L::Sub(L::Load(x.src2 + at), sum[1])));
     } else {
-      F4 sum[1];
-      SingleSums<kBending, false, 1>(v, v.forward[i], {x.u}, sum);
-      const F4 pi = _mm_loadu_ps(x.p + at);
-      const F4 ui = _mm_fnmadd_ps(_mm256_castps256_ps128(two_minus_omega), _mm_loadu_ps(x.t + at),
-                                  TimesSingle(precond, _mm_sub_ps(pi, sum[0])));
-      _mm_storeu_ps(x.u + at, ui);
-      dot = _mm_fmadd_ps(pi, ui, dot);
+      V sum[1];
+      RowSums<L, kBending, false, 1>(v, v.forward[i], {x.u}, sum);
+      const V pi = L::Load(x.p + at);
+      const V ui = L::Fnma(L::Set(v.two_minus_omega), L::Load(x.t + at), Times<L>(precond, L::Sub(pi, sum[0])));
+      L::Store(x.u + at, ui);
+      dot = L::Fma(pi, ui, dot);
     }
   }
 };
@@ -313,18 +296,18 @@ double Sweeps(const Model& model, const View& view, const Vectors& x) noexcept {
   const PairedSweeps::Chain a = p.pair_chains[0], b = p.pair_chains[1], bands = p.pair_chains[2];
   const PairedSweeps::Chain separator = p.separator;
   if constexpr (kIteration) {
-    for (int k = 0; k < separator.n; ++k) rows.template BackwardSingle<kUpdate>(ReverseRowOf(separator, k), single_dot);
-    for (int k = 0; k < bands.n; ++k) rows.template BackwardPair<kUpdate>(ReverseRowOf(bands, k), pair_dot[0]);
+    for (int k = 0; k < separator.n; ++k) rows.template Backward<SingleLanes, kUpdate>(ReverseRowOf(separator, k), single_dot);
+    for (int k = 0; k < bands.n; ++k) rows.template Backward<PairLanes, kUpdate>(ReverseRowOf(bands, k), pair_dot[0]);
     Interleaved(
-        a.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template BackwardPair<kUpdate>(ReverseRowOf(a, k), pair_dot[0]); },
-        b.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template BackwardPair<kUpdate>(ReverseRowOf(b, k), pair_dot[1]); });
+        a.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template Backward<PairLanes, kUpdate>(ReverseRowOf(a, k), pair_dot[0]); },
+        b.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template Backward<PairLanes, kUpdate>(ReverseRowOf(b, k), pair_dot[1]); });
   }
   constexpr bool kPair = !kIteration;
   Interleaved(
-      a.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template ForwardPair<kPair>(RowOf(a, k), pair_dot[0]); },
-      b.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template ForwardPair<kPair>(RowOf(b, k), pair_dot[1]); });
-  for (int k = 0; k < bands.n; ++k) rows.template ForwardPair<kPair>(RowOf(bands, k), pair_dot[0]);
-  for (int k = 0; k < separator.n; ++k) rows.template ForwardSingle<kPair>(RowOf(separator, k), single_dot);
+      a.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template Forward<PairLanes, kPair>(RowOf(a, k), pair_dot[0]); },
+      b.n, [&](int k) FABRIC_INLINE_LAMBDA { rows.template Forward<PairLanes, kPair>(RowOf(b, k), pair_dot[1]); });
+  for (int k = 0; k < bands.n; ++k) rows.template Forward<PairLanes, kPair>(RowOf(bands, k), pair_dot[0]);
+  for (int k = 0; k < separator.n; ++k) rows.template Forward<SingleLanes, kPair>(RowOf(separator, k), single_dot);
   return SumLanes(_mm256_add_ps(pair_dot[0], pair_dot[1]), single_dot);
 }
 
@@ -349,7 +332,7 @@ double GNorm2(int nv, const float* g, const float* x) noexcept {
   F8 sum = _mm256_setzero_ps();
   for (int k = 0; 2 * k < nv; ++k) {
     const F8 xk = _mm256_loadu_ps(x + 8 * k);
-    sum = _mm256_fmadd_ps(xk, TimesPair(g + 24 * k, xk), sum);
+    sum = _mm256_fmadd_ps(xk, Times<PairLanes>(g + 24 * k, xk), sum);
   }
   return SumLanes(sum, _mm_setzero_ps());
 }
@@ -401,21 +384,15 @@ SolveStats PairedIterations(const Model& model, State& state, const std::vector<
   SweepsFor<false, false>(model, state, Vectors{nullptr, nullptr, 0.0f, nullptr, rt, state.paired_src.data(),
                                                 state.paired_src2.data(), u});
   const double delta0 = GNorm2(nv, g, u);
-  stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
   // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
   F8 d = _mm256_setzero_ps();
   for (int k = 0; 2 * k < nv; ++k) {
-    const F8 rk = _mm256_loadu_ps(rt + 8 * k), zk = TimesPair(g + 24 * k, rk);
+    const F8 rk = _mm256_loadu_ps(rt + 8 * k), zk = Times<PairLanes>(g + 24 * k, rk);
     _mm256_storeu_ps(p + 8 * k, zk);
     d = _mm256_fmadd_ps(rk, zk, d);
   }
   double delta = SumLanes(d, _mm_setzero_ps());
-  if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
-    stats.indefinite = true;
-    return stats;
-  }
-  stats.start_residual = std::sqrt(delta);
-  stats.solves = 1;
+  if (!StartedAt(stats, delta0, delta)) return stats;
   const double stop = StopThreshold(model, delta0);
   int k = 0;
   double beta = 0.0;
@@ -434,7 +411,7 @@ SolveStats PairedIterations(const Model& model, State& state, const std::vector<
       const F8 tm = _mm256_loadu_ps(t + 8 * m);
       _mm256_storeu_ps(y + 8 * m, _mm256_fmadd_ps(a, tm, _mm256_loadu_ps(y + 8 * m)));
       const F8 rm = _mm256_fnmadd_ps(a, _mm256_add_ps(_mm256_loadu_ps(u + 8 * m), tm), _mm256_loadu_ps(rt + 8 * m));
-      const F8 zm = TimesPair(g + 24 * m, rm);
+      const F8 zm = Times<PairLanes>(g + 24 * m, rm);
       _mm256_storeu_ps(rt + 8 * m, rm);
       _mm256_storeu_ps(u + 8 * m, zm);
       dot = _mm256_fmadd_ps(rm, zm, dot);

@@ -425,7 +425,6 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
   const double delta0 = GNorm2(model, state, u);
 
   SolveStats stats;
-  stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
   stats.plane = plane;
   stats.poor_start = poor;
   // z̃ = G r̃, p̃ = z̃, δ = r̃' z̃
@@ -438,12 +437,7 @@ SolveStats SolvePcgSsor(const Model& model, State& state, int max_iterations) no
     }
     return Sum(d);
   });
-  if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
-    stats.indefinite = true;
-    return stats;
-  }
-  stats.start_residual = std::sqrt(delta);
-  stats.solves = 1;
+  if (!StartedAt(stats, delta0, delta)) return stats;
   const double stop = StopThreshold(model, delta0);
   int k = 0;
   double beta = 0.0;

@@ -123,7 +123,7 @@ FABRIC_INLINE bool BuildFreeRows4(const PackedBlock* const (&k)[4], V4 diagonal_
 struct FloatCopies {
   const int* start;
   const int* dest;
-  const int* stride;
+  int singles;  // the single blocks' first float (their rows 4 floats apart, a pair block's 8)
   float* floats;
 };
 
@@ -148,7 +148,7 @@ void FillSweepBlocks(const SweepStream& forward, int i, const State& state, doub
     if (!copies.floats) continue;
     for (int at = copies.start[k]; at < copies.start[k + 1]; ++at) {
       float* f = copies.floats + copies.dest[at];
-      const int stride = copies.stride[at];
+      const int stride = copies.dest[at] < copies.singles ? 8 : 4;
       for (int row = 0; row < 3; ++row) StoreFloats(f + stride * row, rows[row]);
     }
   }
@@ -163,7 +163,7 @@ bool BuildSsor(const Model& model, State& state) noexcept {
   const bool bending = model.components.bending;
   bool ok[2] = {true, true};
   const PairedSweeps& paired = model.paired;
-  const FloatCopies copies{paired.float_dest_start.data(), paired.float_dest.data(), paired.float_stride.data(),
+  const FloatCopies copies{paired.float_dest_start.data(), paired.float_dest.data(), 24 * paired.num_pair_blocks,
                            paired.enabled ? state.paired_blocks.data() : nullptr};
   ParallelFor(state, model.num_vertices, [&](int begin, int end, int part) {
     // the sweep blocks of these rows, A_ij = c_m K_ij + c_b K_b,ij I as its rows

@@ -142,13 +142,7 @@ SolveStats SolvePcgBlockJacobi(const Model& model, State& state, int max_iterati
   });
 
   SolveStats stats;
-  stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
-  if (!(delta >= 0.0) || !(delta0 >= 0.0)) {  // negative or NaN: A is not positive definite
-    stats.indefinite = true;
-    return stats;
-  }
-  stats.start_residual = std::sqrt(delta);
-  stats.solves = 1;
+  if (!StartedAt(stats, delta0, delta)) return stats;
   const double stop = StopThreshold(model, delta0);
   int k = 0;
   while (delta > stop && k < max_iterations) {

@@ -179,6 +179,20 @@ inline double StopThreshold(const Model& model, double delta0) noexcept {
   return std::max(tol2 * delta0, model.total_mass() * v_floor * v_floor);
 }
 
+// `stats` begun for a PCG whose zero guess has δ0 and whose start δ (r' M⁻¹ r): its initial and
+// start residuals, and its first solve; false (and stats.indefinite) where either is negative or
+// NaN, A then not positive definite
+inline bool StartedAt(SolveStats& stats, double delta0, double delta) noexcept {
+  stats.initial_residual = std::sqrt(std::max(delta0, 0.0));
+  if (!(delta >= 0.0) || !(delta0 >= 0.0)) {
+    stats.indefinite = true;
+    return false;
+  }
+  stats.start_residual = std::sqrt(delta);
+  stats.solves = 1;
+  return true;
+}
+
 // `stats` completed for a PCG that ended after k iterations with δ: indefinite (it met a
 // negative or NaN curvature), or converged when δ <= stop
 inline SolveStats EndedAt(SolveStats stats, int k, double delta, double stop, bool indefinite) noexcept {

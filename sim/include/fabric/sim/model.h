@@ -187,12 +187,12 @@ struct PairedSweeps {
   std::vector<int> single_col, single_block;
   std::vector<int> single_bending_col;
   std::vector<float> single_bending_value;
-  // The float blocks (State::paired_blocks): the pair blocks, 24 floats each, then the single
-  // blocks, 12 each. BuildSsor writes each forward slot k of ThreadSplit::forward (a sweep block)
-  // also as floats, its rows at float_dest[d] + r float_stride[d] for d in [float_dest_start[k],
-  // float_dest_start[k + 1]) (a pair block's half, or a single block).
+  // The float blocks (State::paired_blocks): the pair blocks, 24 floats each (rows 8 floats
+  // apart), then the single blocks, 12 each (rows 4 apart). BuildSsor writes each forward slot k
+  // of ThreadSplit::forward (a sweep block) also as floats, at float_dest[d] for d in
+  // [float_dest_start[k], float_dest_start[k + 1]) (a pair block's half, or a single block).
   int num_pair_blocks = 0, num_single_blocks = 0;
-  std::vector<int> float_dest_start, float_dest, float_stride;
+  std::vector<int> float_dest_start, float_dest;
   // vertex v's four floats in a paired vector: in pair v (first) or pair nv - 1 - v (second)
   static int VertexOffset(int v, int nv) noexcept { return 2 * v < nv ? 8 * v : 8 * (nv - 1 - v) + 4; }
 };
