@@ -1,7 +1,7 @@
 // The SSOR sweeps in single precision, a vertex and its partner in one AVX register
 // (PairedSweeps in fabric/sim/model.h; private to sim). A float's eight lanes hold two rows of
 // the sweep, so one multiply-add does the work of two double ones (a probe of the 32² backward
-// sweep's chain rows: 3.9-4.2 µs against 7.9-9.4 µs, on the 2-core EPYC VM; in the solver, with
+// sweep's chain rows: 3.9-4.2 µs against 7.2-9.4 µs, on the 2-core EPYC VM; in the solver, with
 // the separator's rows and the float copies, an iteration costs about two thirds of a double
 // one). Only the sweeps and the PCG's recurrences are single; the right-hand side, the start's
 // residual and the solution dv are double.
