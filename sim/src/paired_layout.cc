@@ -91,7 +91,8 @@ class LayoutBuilder {
     if (j == Partner(j)) return false;
     out_.pair_bending_col.push_back(8 * std::min(j, Partner(j)));
     out_.pair_bending_swap.push_back(2 * j >= nv_);
-    for (int lane = 0; lane < 8; ++lane) out_.pair_bending_value.push_back(static_cast<float>(lane < 4 ? first : second));
+    out_.pair_bending_value.push_back(static_cast<float>(first));
+    out_.pair_bending_value.push_back(static_cast<float>(second));
     return true;
   }
 
@@ -109,7 +110,7 @@ class LayoutBuilder {
     row.bending_begin = static_cast<int>(out_.single_bending_col.size());
     for (int k = a.bending_begin; k < a.bending_end; ++k) {
       out_.single_bending_col.push_back(PairedSweeps::VertexOffset(stream.bending_col[k] / 4, nv_));
-      for (int lane = 0; lane < 4; ++lane) out_.single_bending_value.push_back(static_cast<float>(stream.bending_value[k]));
+      out_.single_bending_value.push_back(static_cast<float>(stream.bending_value[k]));
     }
     row.bending_end = static_cast<int>(out_.single_bending_col.size());
   }

@@ -72,7 +72,7 @@ FABRIC_INLINE int BlockOffset(int v, int nv) noexcept { return 2 * v < nv ? 24 *
 // single row's four, with their slots and blocks in the View and their registers' operations
 struct PairLanes {
   using V = F8;
-  static constexpr int kWidth = 8;  // floats a vector, a row of a block, a bending value
+  static constexpr int kWidth = 8;  // floats a vector and a row of a block
   FABRIC_INLINE static V Zero() noexcept { return _mm256_setzero_ps(); }
   FABRIC_INLINE static V Load(const float* f) noexcept { return _mm256_loadu_ps(f); }
   FABRIC_INLINE static void Store(float* f, V v) noexcept { _mm256_storeu_ps(f, v); }
@@ -98,6 +98,12 @@ struct PairLanes {
   FABRIC_INLINE static const std::uint8_t* Swaps(const View& v) noexcept { return v.pair_swap; }
   FABRIC_INLINE static const int* BendingCols(const View& v) noexcept { return v.pair_bending_col; }
   FABRIC_INLINE static const float* BendingValues(const View& v) noexcept { return v.pair_bending_value; }
+  // bending entry s of a pair row: its two floats (the row's K_b(i, j), the partner's), each
+  // spread over its half
+  FABRIC_INLINE static V BendingValue(const float* values, int s) noexcept {
+    const __m128 two = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(values + 2 * s)));
+    return _mm256_permutevar8x32_ps(_mm256_castps128_ps256(two), _mm256_set_epi32(1, 1, 1, 1, 0, 0, 0, 0));
+  }
   FABRIC_INLINE static const std::uint8_t* BendingSwaps(const View& v) noexcept { return v.pair_bending_swap; }
 };
 struct SingleLanes {
@@ -124,6 +130,7 @@ struct SingleLanes {
   FABRIC_INLINE static const std::uint8_t* Swaps(const View&) noexcept { return nullptr; }
   FABRIC_INLINE static const int* BendingCols(const View& v) noexcept { return v.single_bending_col; }
   FABRIC_INLINE static const float* BendingValues(const View& v) noexcept { return v.single_bending_value; }
+  FABRIC_INLINE static V BendingValue(const float* values, int s) noexcept { return _mm_broadcast_ss(values + s); }
   FABRIC_INLINE static const std::uint8_t* BendingSwaps(const View&) noexcept { return nullptr; }
 };
 
@@ -182,7 +189,7 @@ FABRIC_INLINE void RowSumsOf(const View& v, const PairedSweeps::Row& r, const fl
     V bending[kN];
     for (int n = 0; n < kN; ++n) bending[n] = L::Zero();
     for (int s = r.bending_begin; s < r.bending_end; ++s) {
-      const V value = L::Load(values + w * s);
+      const V value = L::BendingValue(values, s);
       for (int n = 0; n < kN; ++n) {
         bending[n] = L::Fma(value, L::Neighbour(x[n], bending_cols[s], kSwap && bending_swaps[s]), bending[n]);
       }

@@ -181,12 +181,12 @@ struct PairedSweeps {
   std::vector<std::uint8_t> pair_swap;
   std::vector<int> pair_bending_col;
   std::vector<std::uint8_t> pair_bending_swap;
-  std::vector<float> pair_bending_value;  // K_b(i, j) four times, then the partner's: 8 an entry
+  std::vector<float> pair_bending_value;  // K_b(i, j), then the partner's: 2 an entry
   // single rows' slots: the float offset of the neighbour's four floats (VertexOffset) and the
   // single block (the block's rows, four floats each)
   std::vector<int> single_col, single_block;
   std::vector<int> single_bending_col;
-  std::vector<float> single_bending_value;
+  std::vector<float> single_bending_value;  // K_b(i, j): 1 an entry
   // The float blocks (State::paired_blocks): the pair blocks, 24 floats each (rows 8 floats
   // apart), then the single blocks, 12 each (rows 4 apart). BuildSsor writes each forward slot k
   // of ThreadSplit::forward (a sweep block) also as floats, at float_dest[d] for d in
