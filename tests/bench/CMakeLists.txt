@@ -27,3 +27,9 @@ set_tests_properties(bench_cli_solve_quick PROPERTIES PASS_REGULAR_EXPRESSION "i
 add_test(NAME bench_cli_accuracy_quick
          COMMAND fabric-bench accuracy --quick --no-progress --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy-quick)
 set_tests_properties(bench_cli_accuracy_quick PROPERTIES TIMEOUT 300)
+# bench/scene_variant.py --obj: the grid as an OBJ reproduces the grid's run, and numbered at
+# random the same motion to the PCG tolerance
+add_test(NAME bench_scene_variant_obj
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/obj_variant_check.py $<TARGET_FILE:fabric-sim>
+                 ${PROJECT_SOURCE_DIR}/bench/scene_variant.py ${PROJECT_SOURCE_DIR}/examples/figure8-press.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/obj-variant)
