@@ -9,6 +9,7 @@ add_library(fabric_sim
   src/membrane.cc
   src/membrane_lanes.cc
   src/mesh.cc
+  src/mesh_order.cc
   src/model.cc
   src/scene.cc
   src/state.cc

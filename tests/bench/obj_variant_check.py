@@ -35,6 +35,20 @@ def main():
     same = run(fabric_sim, natural, os.path.join(work, "natural.out.json"))
     other = run(fabric_sim, shuffled, os.path.join(work, "shuffled.out.json"))
     reference = run(fabric_sim, tight, os.path.join(work, "tight.out.json"))["positions"]
+    # the shuffled mesh renumbered in rows, its pins translated by the map
+    renumbered_obj, mapping = os.path.join(work, "renumbered.obj"), os.path.join(work, "map.json")
+    subprocess.run([fabric_sim, "renumber", os.path.join(work, "shuffled.obj"), renumbered_obj, "--map", mapping],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(shuffled) as f:
+        renumbered_scene = json.load(f)
+    with open(mapping) as f:
+        new_of_old = json.load(f)["new_of_old"]
+    renumbered_scene["mesh"]["obj"] = "renumbered.obj"
+    renumbered_scene["pin"]["vertices"] = sorted(new_of_old[v] for v in renumbered_scene["pin"]["vertices"])
+    renumbered = os.path.join(work, "renumbered.json")
+    with open(renumbered, "w") as f:
+        json.dump(renumbered_scene, f)
+    back = run(fabric_sim, renumbered, os.path.join(work, "renumbered.out.json"))
     failures = []
     if same["positions"] != grid["positions"] or same["pcg"] != grid["pcg"]:
         failures.append("the OBJ in the grid's numbering does not reproduce the grid's run")
@@ -56,6 +70,8 @@ def main():
         failures.append(f"the grid's run is {error_grid} m from the tight solve")
     if not error_shuffled < 1.5 * error_grid:
         failures.append(f"the shuffled mesh's run is {error_shuffled} m from the tight solve")
+    if back["positions"] != grid["positions"] or back["pcg"] != grid["pcg"]:
+        failures.append("the shuffled mesh renumbered by fabric-sim renumber does not give the grid's run")
     if unshuffled == grid["positions"]:
         failures.append("the shuffled mesh's run is the grid's to the bit: was it shuffled?")
     if other["pcg"]["single_precision_sweeps"]:

@@ -1,6 +1,6 @@
 # White-box tests may include sim's private headers (sim/src).
 set(sim_test_libs fabric::sim)
-foreach(name mesh membrane bending forces step energy energy_guard statics allocation cholmod contact threads preconditioner pcg_start membrane_lanes paired_sweeps)
+foreach(name mesh membrane bending forces step energy energy_guard statics allocation cholmod contact threads preconditioner pcg_start membrane_lanes paired_sweeps mesh_order)
   fabric_add_test(sim_${name}_test SOURCES ${name}_test.cc LIBS ${sim_test_libs})
   target_include_directories(sim_${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()

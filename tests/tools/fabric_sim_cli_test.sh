@@ -39,5 +39,34 @@ assert len(r["pins"]["vertices"]) == 63 and r["fingers"][0]["name"] == "index"
 assert len(r["fingers"][0]["force_history"]["samples"]) == 2
 PY
 then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL result-json"; fi
+# renumber: clear errors, and a 12 x 12 grid numbered at random comes back row by row (the
+# bandwidth of a row and one), with the note on check before and none after
+check renumber-missing 2 "cannot read OBJ file" -- "$sim" renumber "$tmp/none.obj" "$tmp/out.obj"
+check renumber-warp 2 "needs a non-zero direction" -- "$sim" renumber "$tmp/none.obj" "$tmp/out.obj" --warp 0,0,0
+python3 - "$tmp/shuffled.obj" <<'PY'
+import random, sys
+n = 12
+number = list(range(n * n))  # number[row-major index] = the file's index
+random.Random(1).shuffle(number)
+old_of_new = sorted(range(n * n), key=lambda v: number[v])
+with open(sys.argv[1], "w") as f:
+    for v in old_of_new:
+        f.write("v %r %r 0\n" % (0.1 * (v % n) / (n - 1), 0.1 * (v // n) / (n - 1)))
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a, b, c, d = i + n * j, i + 1 + n * j, i + 1 + n * (j + 1), i + n * (j + 1)
+            for t in ((a, b, c), (a, c, d)):
+                f.write("f %d %d %d\n" % tuple(number[x] + 1 for x in t))
+PY
+sed 's|"mesh": {[^}]*}}|"mesh": {"obj": "shuffled.obj", "warp": [1, 0, 0]}|; s|"pin": {[^}]*}|"pin": {"vertices": [0]}|' \
+  "$examples/hanging-cloth.json" > "$tmp/shuffled.json"
+check numbering-note 0 "fabric-sim renumber" -- "$sim" check "$tmp/shuffled.json"
+check renumber 0 "bandwidth [0-9]* -> 13;" -- "$sim" renumber "$tmp/shuffled.obj" "$tmp/rows.obj" --map "$tmp/map.json"
+sed 's|shuffled.obj|rows.obj|' "$tmp/shuffled.json" > "$tmp/rows.json"
+if "$sim" check "$tmp/rows.json" 2>&1 | grep -q "note:"; then
+  fail=$((fail + 1)); echo "FAIL renumbered-no-note"
+else
+  pass=$((pass + 1))
+fi
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -1,4 +1,4 @@
-add_library(fabric_sim_run run.cc report.cc)
+add_library(fabric_sim_run run.cc report.cc renumber.cc)
 target_include_directories(fabric_sim_run PUBLIC .)
 target_link_libraries(fabric_sim_run PUBLIC fabric::scene fabric::sim PRIVATE fabric_warnings)
 add_executable(fabric-sim main.cc)

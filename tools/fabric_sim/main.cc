@@ -10,6 +10,7 @@
 #include "fabric/sim/model.h"
 #include "fabric/sim/state.h"
 #include "fabric/sim/version.h"
+#include "renumber.h"
 #include "report.h"
 #include "run.h"
 
@@ -21,6 +22,7 @@ Usage:
   fabric-sim run SCENE.json (--steps N | --until-rest [--rest-speed V] [--max-steps N])
                  [--settle] [--output OUT.json] [--quiet]
   fabric-sim check SCENE.json
+  fabric-sim renumber IN.obj OUT.obj [--warp X,Y,Z] [--map MAP.json]
   fabric-sim --help | --version
 
 Commands:
@@ -33,6 +35,14 @@ Commands:
           force the cloth exerts on the fingertip, the one a user feels: final, over time, and
           the contacting vertices) and the balance pins + weight - fingers.
   check   Validates and compiles the scene, then prints its size and components.
+  renumber
+          Writes the OBJ mesh IN with its vertices numbered in rows along the warp (default
+          1,0,0), the order the solver steps fastest: its SSOR sweeps, single-precision pairs
+          and two-thread split are built for a grid numbered row by row, and a random
+          numbering of the 32 x 32 figure-8 cloth took its step about 1.4 times as long. The
+          triangles keep their order and orientation. --map writes MAP.json with old_of_new
+          and new_of_old, to translate pinned vertex indices. `run` and `check` print a note
+          where a scene's mesh is numbered far from that order.
 
 Options:
   --steps N         Take exactly N time steps.
@@ -84,6 +94,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string command = args[0];
+  if (command == "renumber") return fabric::tools::Renumber(std::vector<std::string>(args.begin() + 1, args.end()));
   if (command != "run" && command != "check") return Usage("unknown command '" + command + "'");
   if (args.size() < 2 || args[1].rfind("--", 0) == 0) return Usage("missing SCENE.json");
   const std::string scene_path = args[1];
@@ -136,6 +147,8 @@ int main(int argc, char** argv) {
     std::cerr << "fabric-sim: " << scene_path << ": " << model.error() << "\n";
     return 2;
   }
+  // (after Compile, which has validated the mesh)
+  if (const auto hint = fabric::tools::NumberingHint(spec->mesh)) std::cerr << "fabric-sim: " << *hint << "\n";
   std::string components;
   for (const auto& c : model->components.Names()) components += (components.empty() ? "" : ", ") + c;
   std::cout << "scene " << scene_path << ": " << model->num_vertices << " vertices, "

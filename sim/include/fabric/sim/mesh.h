@@ -37,6 +37,23 @@ Result<TriangleMesh> ParseObj(const std::string& text, const Eigen::Vector3d& wa
 // triangles), inconsistent orientation, and a warp direction parallel to a triangle normal.
 Status ValidateMesh(const TriangleMesh& mesh);
 
+// The largest difference of two vertex indices within a triangle: how far apart in memory the
+// solver's rows reach (33 for a 32 x 32 grid numbered row by row, near nv when numbered at
+// random).
+int Bandwidth(const TriangleMesh& mesh);
+
+// The vertices in rows along the warp, the numbering the solver is fastest on (its sweeps, its
+// single-precision pairs and its two-thread split are built on a grid's row-by-row order): the
+// rest positions are sorted across the warp in the mesh's plane (the plane facing the side its
+// triangles turn anticlockwise about), cut into rows half a typical edge wide, and each row is
+// sorted along the warp. It depends on the geometry alone: MakeGrid's grid, its vertices
+// numbered in any order, comes back as MakeGrid numbers it. Returns order[new index] = old index.
+std::vector<int> RowOrder(const TriangleMesh& mesh);
+// The mesh with vertex order[k] as its vertex k (the triangles keep their order and orientation)
+TriangleMesh Renumbered(const TriangleMesh& mesh, const std::vector<int>& order);
+// The mesh as Wavefront OBJ text, the coordinates to 17 digits (ParseObj reads it back exactly)
+std::string ToObj(const TriangleMesh& mesh);
+
 enum class GridEdge { kXMinus, kXPlus, kYMinus, kYPlus };
 Result<GridEdge> GridEdgeFromString(const std::string& name);  // "x-", "x+", "y-", "y+"
 const char* ToString(GridEdge edge);
