@@ -33,15 +33,21 @@ def edge_vertices(edge, nx, ny):
             "y-": list(range(nx)), "y+": [nx * (ny - 1) + i for i in range(nx)]}[edge]
 
 
+def numbering(count, seed):
+    """order[new index] = the grid's vertex: the grid's own order, or (seed) a random one"""
+    order = list(range(count))
+    if seed is not None:
+        random.Random(seed).shuffle(order)
+    return order
+
+
 def as_obj(scene, out, seed):
     """Replaces the scene's grid by an OBJ file of the same mesh, numbered in the order `seed`
     shuffles it to (None: the grid's own order)."""
     grid = scene["mesh"]["grid"]
     nx, ny = grid["resolution"]
     positions, triangles = grid_mesh(grid["size"], grid["resolution"])
-    order = list(range(len(positions)))  # order[new] = the grid's vertex
-    if seed is not None:
-        random.Random(seed).shuffle(order)
+    order = numbering(len(positions), seed)
     number = {old: new for new, old in enumerate(order)}
     obj = os.path.splitext(out)[0] + ".obj"
     with open(obj, "w") as f:

@@ -5,9 +5,9 @@ bit; numbered at random (--shuffle), the same motion to the PCG's tolerance (ano
 on the double sweeps (the numbering does not pair up).
 
   obj_variant_check.py FABRIC_SIM SCENE_VARIANT SCENE WORKDIR"""
+import importlib.util
 import json
 import os
-import random
 import subprocess
 import sys
 
@@ -52,9 +52,11 @@ def main():
     failures = []
     if same["positions"] != grid["positions"] or same["pcg"] != grid["pcg"]:
         failures.append("the OBJ in the grid's numbering does not reproduce the grid's run")
-    # the shuffled mesh's vertex k is the grid's vertex order[k] (as scene_variant.py numbers it)
-    order = list(range(len(grid["positions"])))
-    random.Random(SEED).shuffle(order)
+    # the shuffled mesh's vertex k is the grid's vertex order[k], as scene_variant.py numbers it
+    spec = importlib.util.spec_from_file_location("scene_variant", variant)
+    scene_variant = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(scene_variant)
+    order = scene_variant.numbering(len(grid["positions"]), SEED)
     unshuffled = [None] * len(order)
     for k, p in enumerate(other["positions"]):
         unshuffled[order[k]] = p

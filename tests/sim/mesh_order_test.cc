@@ -62,7 +62,8 @@ TEST(RowOrder, DependsOnTheGeometryNotOnThePlacement) {
   for (auto& p : grid.positions) p = turn * p + Eigen::Vector3d(1.0, -2.0, 0.5);
   grid.warp = turn * Eigen::Vector3d::UnitX();
   EXPECT_TRUE(Identity(RowOrder(grid)));
-  ExpectSameMesh(Renumbered(Shuffled(grid, 3), RowOrder(Shuffled(grid, 3))), grid);
+  const TriangleMesh shuffled = Shuffled(grid, 3);
+  ExpectSameMesh(Renumbered(shuffled, RowOrder(shuffled)), grid);
 }
 
 TEST(RowOrder, NarrowsAnIrregularMesh) {

@@ -81,6 +81,7 @@ int Renumber(const std::vector<std::string>& args) {
 }
 
 std::optional<std::string> NumberingHint(const sim::TriangleMesh& mesh) {
+  if (mesh.grid_nx > 0) return std::nullopt;  // MakeGrid numbers its grid in rows already
   const int now = sim::Bandwidth(mesh);
   const int rows = sim::Bandwidth(sim::Renumbered(mesh, sim::RowOrder(mesh)));
   if (now <= 2 * rows) return std::nullopt;

@@ -14,8 +14,8 @@ namespace fabric::tools {
 // returns the exit status
 int Renumber(const std::vector<std::string>& args);
 
-// A line for the user where the mesh's bandwidth (sim::Bandwidth) is over twice what the row
-// order would give, else nothing
+// A line for the user where an OBJ mesh's bandwidth (sim::Bandwidth) is over twice what the row
+// order would give, else nothing (nothing for a grid, which is in rows already)
 std::optional<std::string> NumberingHint(const sim::TriangleMesh& mesh);
 
 }  // namespace fabric::tools
