@@ -16,6 +16,7 @@ add_library(fabric_client
   src/haptic_loop.cc
   src/histogram.cc
   src/impairment.cc
+  src/progress.cc
   src/recorder.cc
   src/tactile.cc
   src/udp_socket.cc)

@@ -43,7 +43,7 @@ udp=$(free_udp_port)
 $bin/fabric-device-emulator --port "$udp" --script press --duration 4 --record out/demo-emulator.json > out/demo-emulator.log 2>&1 &
 emulator=$!
 $bin/fabric-client haptic --scene examples/figure8-press.json --device "udp://127.0.0.1:$udp" --duration 3 \
-  --record out/demo-session.json > out/demo-session-summary.json
+  --record out/demo-session.json --progress-every 1 > out/demo-session-summary.json
 wait $emulator || true
 python3 - <<'PY'
 import json

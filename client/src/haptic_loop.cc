@@ -234,6 +234,8 @@ void HapticLoop::Tick(std::int64_t now_ns) noexcept {
   const std::int64_t tick_start = MonotonicNs();
   TickRecord record;
   record.tick = tick_;
+  record.wake_ns = now_ns;
+  record.deadline_misses = stats_.deadline_misses;
   std::uint32_t flags = 0;
 
   // real time since the last period (the nominal period on the first)

@@ -2,11 +2,13 @@
 
 #include <chrono>
 #include <fstream>
+#include <utility>
 
 namespace fabric::client {
 
-Recorder::Recorder(SpscQueue<TickRecord>* queue, int every)
-    : queue_(queue), every_(every < 1 ? 1 : every) {
+Recorder::Recorder(SpscQueue<TickRecord>* queue, int every,
+                   std::function<void(const TickRecord&)> observer)
+    : queue_(queue), every_(every < 1 ? 1 : every), observer_(std::move(observer)) {
   records_.reserve(1 << 16);
 }
 
@@ -32,6 +34,7 @@ void Recorder::Stop() {
 void Recorder::Drain() {
   TickRecord r;
   while (queue_->Pop(r)) {
+    if (observer_) observer_(r);
     if (r.tick % every_ == 0) records_.push_back(r);
   }
 }

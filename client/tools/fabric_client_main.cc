@@ -3,10 +3,12 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "cli.h"
 #include "fabric/client/clock.h"
 #include "fabric/client/haptic_loop.h"
+#include "fabric/client/progress.h"
 #include "fabric/client/recorder.h"
 #include "fabric/client/udp_socket.h"
 #include "fabric/scene/scene_json.h"
@@ -40,6 +42,8 @@ const std::vector<OptionSpec> kHapticOptions = {
     {"max-iterations", "N",
      "real-time budget: cap on the scene's PCG iterations per step (default: the scene's)"},
     {"solver-threads", "N", "threads of the solver's step, 1 or 2 (default: the scene's)"},
+    {"progress-every", "S",
+     "a line on stderr every S seconds: rate, deadlines missed, step time, force (default 5; 0: none)"},
     {"quiet", "", "print nothing but errors"},
     {"help", "", "show this help"},
 };
@@ -76,6 +80,9 @@ int Haptic(int argc, char** argv) {
   if (!(*duration > 0 && *duration <= 86400)) return Fail("--duration must be in (0, 86400] s", 2);
   auto every = args.Integer("record-every", 1);
   if (!every || *every < 1) return Fail("--record-every must be a positive integer", 2);
+  auto progress_every = args.Number("progress-every", 5);
+  if (!progress_every) return Fail(progress_every.error(), 2);
+  if (!(*progress_every >= 0 && *progress_every <= 86400)) return Fail("--progress-every must be in [0, 86400] s", 2);
 
   fabric::client::HapticOptions o;
   struct NumberOption {
@@ -129,7 +136,22 @@ int Haptic(int argc, char** argv) {
       fabric::client::HapticLoop::Create(std::move(scene.value()), o, socket->get(), &queue);
   if (!loop) return Fail(loop.error(), 2);
 
-  fabric::client::Recorder recorder(&queue, static_cast<int>(*every));
+  // the progress lines come from the recorder's thread, never from the loop's
+  std::function<void(const fabric::client::TickRecord&)> observer;
+  if (*progress_every > 0 && !args.Has("quiet")) {
+    std::vector<std::string> ways = {"a coarser mesh"};
+    if (o.max_solver_iterations == 0) ways.push_back("a cap on the PCG (--max-iterations)");
+    if (o.solver_threads != 2 && std::thread::hardware_concurrency() >= 2) {
+      ways.push_back("two solver threads (--solver-threads 2)");
+    }
+    std::string remedies = ways[0];
+    for (std::size_t k = 1; k < ways.size(); ++k) remedies += (k + 1 == ways.size() ? " or " : ", ") + ways[k];
+    observer = [meter = fabric::client::ProgressMeter(o.period_ns, *progress_every, remedies)](
+                   const fabric::client::TickRecord& r) mutable {
+      if (auto line = meter.Add(r)) std::fputs(line->c_str(), stderr);
+    };
+  }
+  fabric::client::Recorder recorder(&queue, static_cast<int>(*every), std::move(observer));
   recorder.Start();
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

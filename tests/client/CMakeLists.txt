@@ -12,7 +12,7 @@ target_compile_definitions(client_fuzz_corpus_test PRIVATE
   FABRIC_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/client/fuzz/corpus")
 
 fabric_add_test(client_units_test
-  SOURCES coupling_test.cc tactile_test.cc force_guard_test.cc support_test.cc
+  SOURCES coupling_test.cc tactile_test.cc force_guard_test.cc support_test.cc progress_test.cc
   LIBS fabric::client)
 
 fabric_add_test(client_haptic_loop_test SOURCES haptic_loop_test.cc impairment_test.cc LIBS fabric::client)

@@ -53,8 +53,14 @@ port=$((20000 + RANDOM % 20000))
 emulator=$!
 sleep 0.2
 "$bin/fabric-client" haptic --scene "$scene" --device "udp://127.0.0.1:$port" --duration 2 \
-  --record "$tmp/session.json" --max-iterations 20 --quiet || fail "fabric-client session"
+  --record "$tmp/session.json" --max-iterations 20 --progress-every 0.5 \
+  > "$tmp/summary.json" 2> "$tmp/progress" || fail "fabric-client session"
 wait "$emulator" || fail "emulator session"
+# the summary on stdout, a progress line every half second on stderr
+python3 -c 'import json, sys; json.load(open(sys.argv[1]))["achieved_rate_hz"]' "$tmp/summary.json" \
+  || fail "the session's summary on stdout"
+[ "$(grep -c '^fabric-client: [0-9.]* s: [0-9.]* Hz, deadlines missed [0-9]* ([0-9.]* %), step median' "$tmp/progress")" -ge 2 ] \
+  || { cat "$tmp/progress"; fail "progress lines on stderr"; }
 # counts need only some 10 periods a second: nothing here depends on the machine's speed
 python3 - "$tmp/session.json" "$tmp/device.json" <<'PY' || fail "records"
 import json, math, sys

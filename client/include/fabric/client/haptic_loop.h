@@ -56,6 +56,8 @@ struct HapticOptions {
 // What one period did, for the recorder (plain values, copied into the SPSC ring).
 struct TickRecord {
   std::int64_t tick = 0;
+  std::int64_t wake_ns = 0;           // when the period's work began (MonotonicNs)
+  std::int64_t deadline_misses = 0;   // LoopStats::deadline_misses before this period
   double sim_time = 0.0;              // s
   std::int64_t step_ns = 0;           // duration of the solver step
   std::int64_t tick_ns = 0;           // duration of the whole period's work

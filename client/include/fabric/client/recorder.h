@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -17,8 +18,10 @@ namespace fabric::client {
 
 class Recorder {
  public:
-  // Keeps every `every`-th tick (1: all of them).
-  Recorder(SpscQueue<TickRecord>* queue, int every);
+  // Keeps every `every`-th tick (1: all of them). `observer`, if given, sees every tick in
+  // order, on the recorder's thread (fabric-client's progress lines).
+  Recorder(SpscQueue<TickRecord>* queue, int every,
+           std::function<void(const TickRecord&)> observer = {});
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -33,6 +36,7 @@ class Recorder {
   void Drain();
   SpscQueue<TickRecord>* queue_;
   int every_;
+  std::function<void(const TickRecord&)> observer_;
   std::vector<TickRecord> records_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
