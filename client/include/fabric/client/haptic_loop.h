@@ -53,6 +53,12 @@ struct HapticOptions {
   bool IsValid(std::string* error) const;
 };
 
+inline std::array<Eigen::Vector3d, kNumFingers> ZeroPerFinger() noexcept {
+  std::array<Eigen::Vector3d, kNumFingers> zero;
+  for (Eigen::Vector3d& v : zero) v.setZero();
+  return zero;
+}
+
 // What one period did, for the recorder (plain values, copied into the SPSC ring).
 struct TickRecord {
   std::int64_t tick = 0;
@@ -65,10 +71,11 @@ struct TickRecord {
   std::uint32_t flags = 0;            // kHost* bits sent
   std::uint32_t device_sequence = 0;  // of the packet acted on (last accepted)
   std::int64_t packet_age_ns = -1;    // since the last accepted packet; -1: none yet
-  std::array<Eigen::Vector3d, kNumFingers> device{};  // device position acted on (scene frame)
-  std::array<Eigen::Vector3d, kNumFingers> proxy{};   // proxy sphere centre
-  std::array<Eigen::Vector3d, kNumFingers> force{};   // force sent to the device, N
-  std::array<Eigen::Vector3d, kNumFingers> cloth{};   // force the cloth exerts on the sphere, N
+  // (zero until set: Eigen's vectors are not initialised by `{}`)
+  std::array<Eigen::Vector3d, kNumFingers> device = ZeroPerFinger();  // device position acted on (scene frame)
+  std::array<Eigen::Vector3d, kNumFingers> proxy = ZeroPerFinger();   // proxy sphere centre
+  std::array<Eigen::Vector3d, kNumFingers> force = ZeroPerFinger();   // force sent to the device, N
+  std::array<Eigen::Vector3d, kNumFingers> cloth = ZeroPerFinger();   // force the cloth exerts on the sphere, N
   std::array<std::int32_t, kNumFingers> contacts{};
   std::array<double, kNumFingers> tactile_sum{};  // N
 };
