@@ -6,7 +6,8 @@
 # on THREADS solver threads (default 1; 2 sweeps the two halves of the cloth at once), the
 # cloth at RESOLUTION x RESOLUTION vertices (default 32, the scene's own; 64 is issue 5's
 # both-cores target). Prints the achieved rate, step-time percentiles, deadline misses, period
-# jitter and the device-to-force latency, and the machine they were measured on.
+# jitter and the device-to-force latency, and the machine they were measured on; while it runs,
+# fabric-client's progress line every 10 s.
 #
 #   bench/client/haptic_loop_bench.sh [DURATION] [SCRIPT] [ITERATIONS] [THREADS] [RESOLUTION]
 #   (after building into build/)
@@ -36,7 +37,7 @@ emulator=$!
 sleep 0.3
 "$bin/fabric-client" haptic --scene "$scene" --device "udp://127.0.0.1:$port" \
   --duration "$duration" --record "$out/session.json" --record-every 100 --max-iterations "$iterations" \
-  --solver-threads "$threads" --quiet
+  --solver-threads "$threads" --progress-every 10 > /dev/null
 wait "$emulator"
 
 python3 - "$out/session.json" "$out/device.json" "$threads" <<'PY'
