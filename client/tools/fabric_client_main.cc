@@ -82,7 +82,9 @@ int Haptic(int argc, char** argv) {
   if (!every || *every < 1) return Fail("--record-every must be a positive integer", 2);
   auto progress_every = args.Number("progress-every", 5);
   if (!progress_every) return Fail(progress_every.error(), 2);
-  if (!(*progress_every >= 0 && *progress_every <= 86400)) return Fail("--progress-every must be in [0, 86400] s", 2);
+  if (!(*progress_every == 0 || (*progress_every >= 0.1 && *progress_every <= 86400))) {
+    return Fail("--progress-every must be 0 (none) or in [0.1, 86400] s", 2);
+  }
 
   fabric::client::HapticOptions o;
   struct NumberOption {

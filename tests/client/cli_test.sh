@@ -21,7 +21,8 @@ expect_usage_error() {  # expect_usage_error "message fragment" command...
 # help
 "$bin/fabric-client" haptic --help > "$tmp/help" || fail "fabric-client haptic --help"
 for o in scene device duration record record-every stiffness damping proxy-mass device-damping \
-         max-force max-rate watchdog-ms ramp-ms tactile-pitch-mm finger-radius-mm workspace-offset max-iterations; do
+         max-force max-rate watchdog-ms ramp-ms tactile-pitch-mm finger-radius-mm workspace-offset max-iterations \
+         solver-threads progress-every quiet; do
   grep -q -- "--$o" "$tmp/help" || fail "fabric-client help lacks --$o"
 done
 "$bin/fabric-device-emulator" --help > "$tmp/help" || fail "fabric-device-emulator --help"
@@ -38,6 +39,7 @@ expect_usage_error "udp://HOST:PORT" "$bin/fabric-client" haptic --scene "$scene
 expect_usage_error "port must be 1..65535" "$bin/fabric-client" haptic --scene "$scene" --device udp://127.0.0.1:70000 --duration 1
 expect_usage_error "not a finite number" "$bin/fabric-client" haptic --scene "$scene" --device udp://127.0.0.1:9 --duration soon
 expect_usage_error "not passive" "$bin/fabric-client" haptic --scene "$scene" --device udp://127.0.0.1:9 --duration 1 --stiffness 5000
+expect_usage_error "--progress-every must be 0 (none) or in" "$bin/fabric-client" haptic --scene "$scene" --device udp://127.0.0.1:9 --duration 1 --progress-every 0.01
 expect_usage_error "unknown option --stifness" "$bin/fabric-client" haptic --scene "$scene" --device udp://127.0.0.1:9 --duration 1 --stifness 5
 expect_usage_error "unknown script" "$bin/fabric-device-emulator" --port 9 --script dance --duration 1
 expect_usage_error "--port must be" "$bin/fabric-device-emulator" --port 0 --script press --duration 1
