@@ -2,7 +2,7 @@
 # Benchmark (not a test) of the 1 kHz haptic loop on the paper's figure-8 scene: fabric-client
 # against fabric-device-emulator over UDP on 127.0.0.1 for DURATION seconds (default 60),
 # the emulator playing SCRIPT (default circle, the paper's psychometric exploration), the solver
-# capped at ITERATIONS PCG iterations per step (default 20; 0 keeps the scene's 100), the step
+# capped at ITERATIONS PCG iterations a solve (default 20; 0 keeps the scene's 100), the step
 # on THREADS solver threads (default 1; 2 sweeps the two halves of the cloth at once), the
 # cloth at RESOLUTION x RESOLUTION vertices (default 32, the scene's own; 64 is issue 5's
 # both-cores target). Prints the achieved rate, step-time percentiles, deadline misses, period

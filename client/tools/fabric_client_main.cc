@@ -40,7 +40,7 @@ const std::vector<OptionSpec> kHapticOptions = {
     {"workspace-offset", "X,Y,Z",
      "added to device positions to get scene positions, m (default 0,0,0)"},
     {"max-iterations", "N",
-     "real-time budget: cap on the scene's PCG iterations per step (default: the scene's)"},
+     "real-time budget: cap on the PCG iterations of each of a step's solves (default: the scene's)"},
     {"solver-threads", "N", "threads of the solver's step, 1 or 2 (default: the scene's)"},
     {"progress-every", "S",
      "a line on stderr every S seconds: rate, deadlines missed, step time, force (default 5; 0: none)"},

@@ -42,9 +42,10 @@ struct HapticOptions {
   double finger_radius = 0.008;  // m, for a finger slot the scene does not define
   Eigen::Vector3d workspace_offset = Eigen::Vector3d::Zero();  // scene = device + offset, m
   int max_datagrams_per_tick = 64;  // bounds the receive work of one period
-  // Real-time budget: caps the scene's PCG iterations when positive (0 keeps the scene's).
-  // A capped step that has not converged is still taken (kNotConverged, counted); the energy
-  // guard's rescue of such a step is capped alike (solver.rescue_iterations).
+  // Real-time budget: caps the PCG iterations of each of a step's solves when positive (0 keeps
+  // the scene's). A capped step that has not converged is still taken (kNotConverged, counted).
+  // The solves after letting go of a contact that drags the cloth (at most three) and the energy
+  // guard's rescue of an unconverged step (solver.rescue_iterations) are capped alike.
   int max_solver_iterations = 0;
   // Threads of the solver's step, 1 or 2 (0 keeps the scene's). Two sweep the two halves of
   // the cloth at once; the loop's own thread is one of them.
