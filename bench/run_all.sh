@@ -2,7 +2,7 @@
 # Runs every fabric-bench mode and regenerates docs/performance.md from their results
 # (CSV, SVG and a Markdown fragment per mode in docs/perf/).
 #
-#   bench/run_all.sh            the real run (about 5 minutes on the 2-core VM), into docs/
+#   bench/run_all.sh            the real run (about 6 minutes on the 2-core VM), into docs/
 #   bench/run_all.sh --quick    a smoke run of every mode, into bench-out/quick/
 #
 # Environment: PEERS_SRC (default ../shared/peers) holds the peer programs; the peers need
