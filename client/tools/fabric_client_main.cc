@@ -43,7 +43,7 @@ const std::vector<OptionSpec> kHapticOptions = {
      "real-time budget: cap on the PCG iterations of each of a step's solves (default: the scene's)"},
     {"solver-threads", "N", "threads of the solver's step, 1 or 2 (default: the scene's)"},
     {"progress-every", "S",
-     "a line on stderr every S seconds (at least 0.1): rate, deadlines missed, step time, force (default 5; 0: none)"},
+     "a progress line on stderr every S >= 0.1 seconds (default 5; 0: none)"},
     {"quiet", "", "print nothing but errors"},
     {"help", "", "show this help"},
 };
