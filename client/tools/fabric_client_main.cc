@@ -143,7 +143,8 @@ int Haptic(int argc, char** argv) {
   if (*progress_every > 0 && !args.Has("quiet")) {
     std::vector<std::string> ways = {"a coarser mesh"};
     if (o.max_solver_iterations == 0) ways.push_back("a cap on the PCG (--max-iterations)");
-    if (o.solver_threads != 2 && std::thread::hardware_concurrency() >= 2) {
+    // the threads the step runs on: the option's, or the scene's where the option kept it
+    if ((*loop)->model().solver.threads != 2 && std::thread::hardware_concurrency() >= 2) {
       ways.push_back("two solver threads (--solver-threads 2)");
     }
     std::string remedies = ways[0];
