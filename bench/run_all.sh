@@ -174,7 +174,8 @@ room() {
     case $n in
       32) budget=250 name="32², the median step";;
       64) budget=1000 name="64² at 1 kHz (the p99.9 step)";;
-      *) budget=4000 name="128² at 250 Hz (the median step)";;
+      128) budget=4000 name="128² at 250 Hz (the median step)";;
+      *) continue;;  # a size with no target
     esac
     sc=$out/scaling.csv
     [ "$t" = 2 ] && sc=$out/threads2/scaling.csv
