@@ -19,9 +19,10 @@ const char* const kScalingHelp =
     "  paper's cloth with bending and viscosity, edges x- and y- pinned, dt 1 ms, PCG tolerance T,\n"
     "  default 1e-3, at most N iterations a step, default 100) while its fingertip presses and\n"
     "  strokes (t = 0.5 s to 2 s): median, p99, p99.9 of every step timed alone, and the split\n"
-    "  into update / PCG / rest (medians of a second, instrumented pass). --quick: 16² and 32²,\n"
-    "  300 steps. --steps N: timed steps per size (default 1500, 1000 at 128²), after 500 untimed\n"
-    "  steps. --size N: that grid only.\n"
+    "  into update / PCG / rest (medians of a second, instrumented pass), with the PCG's fixed\n"
+    "  part and its cost per iteration in the step (a line through that pass's steps). --quick:\n"
+    "  16² and 32², 300 steps. --steps N: timed steps per size (default 1500, 1000 at 128²),\n"
+    "  after 500 untimed steps. --size N: that grid only.\n"
     "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md; with --per-step also\n"
     "  scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
     "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail), its\n"
@@ -51,14 +52,16 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
-                 "energy_corrected", "heap_bytes_per_vertex", "contact_vertices_mean"});
+                 "energy_corrected", "heap_bytes_per_vertex", "contact_vertices_mean", "pcg_fixed_us",
+                 "pcg_iteration_us"});
   std::vector<std::string> cats;
   Series update = NamedSeries("update (contacts, forces, rotations, assembly)"), pcg = NamedSeries("PCG (preconditioner and solve)"),
          rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
   std::string table =
-      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG iterations (median) | steps at the "
-      "iteration cap | contact vertices (mean) | heap per vertex |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG: fixed part + per iteration | PCG "
+      "iterations (median) | steps at the iteration cap | contact vertices (mean) | heap per vertex |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Progress bar("scaling", total, options.progress);
   long done = 0;
   for (int n : sizes) {
@@ -92,6 +95,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     const TimeStats st = Summarise(times.step_us), it = Summarise(times.iterations);
     const TimeStats ss = Summarise(split.step_us), su = Summarise(split.update_us), sp = Summarise(split.pcg_us),
                     sr = Summarise(split.rest_us);
+    const PcgCost cost = FitPcgCost(split);
+    auto if_valid = [&](double v) { return cost.valid ? CsvNumber(v) : std::string(); };
     std::string comps;
     for (const std::string& c : model->components.Names()) comps += (comps.empty() ? "" : "+") + c;
     csv.Row({std::to_string(n), std::to_string(model->num_vertices), std::to_string(options.threads), comps,
@@ -100,7 +105,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
              std::to_string(times.energy_corrected), CsvNumber(bytes_per_vertex),
-             CsvNumber(Summarise(times.contacts).mean)});
+             CsvNumber(Summarise(times.contacts).mean), if_valid(cost.fixed_us), if_valid(cost.iteration_us)});
     if (options.per_step) {
       CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
                               "solves", "start_residual_ratio", "zero_guess_residual", "plane"});
@@ -124,7 +129,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     p999.x.push_back(nv), p999.y.push_back(st.p999);
     table += "| " + std::to_string(n) + "² = " + std::to_string(model->num_vertices) + " | " +
              std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
-             Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) +
+             Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) + " | " +
+             (cost.valid ? Micros(cost.fixed_us) + " + " + Micros(cost.iteration_us) : std::string("not fitted")) +
              " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " | " +
              Fixed(Summarise(times.contacts).mean, 1) + " | " +
              Fixed(bytes_per_vertex, 0) + " B (" + Fixed(bytes_per_vertex / 8, 0) + " doubles) |\n";
@@ -168,7 +174,10 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               " Each step is timed alone (steady_clock); the split comes from a second pass in which the step "
               "reads the clock at the end of its phases (sim::StepPhases: update = the contacts and "
               "ComputeForces, PCG = the preconditioner and the solves, rest = the rest, the energy guard "
-              "included). Heap per vertex: the "
+              "included). The PCG's fixed part (the preconditioner's build, b, the first residuals and sweeps) and "
+              "its cost per iteration, inside the step: the line through the split's steps that solved once, each "
+              "iteration count's median PCG time one point weighted by its steps (the steps run 6 to 30 or more "
+              "iterations, as the fingertip catches and lets go of vertices). Heap per vertex: the "
               "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "
               "(the paper's model: 607 floats per vertex).\n\n" + table +
               "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n\n");

@@ -32,8 +32,21 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
 struct SplitTimes {
   std::vector<double> step_us, update_us, pcg_us, rest_us;
   std::vector<double> iterations;  // PCG iterations of each measured step
+  std::vector<double> solves;      // its PCG solves (each builds the preconditioner again)
 };
 SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, long steps,
                      const std::function<void(long)>& progress);
+
+// The PCG phase's cost inside the real step, with the caches as the step's other work leaves
+// them: the line pcg_us = fixed_us + iterations * iteration_us through the steps that solved
+// once. Each iteration count's median time is one point, weighted by its steps, so a step the
+// machine delayed moves no point. valid is false with fewer than two counts of three steps.
+struct PcgCost {
+  bool valid = false;
+  double fixed_us = 0.0;      // the preconditioner's build, b, the first residuals and sweeps
+  double iteration_us = 0.0;  // one more iteration
+  long steps = 0;             // the steps the line went through
+};
+PcgCost FitPcgCost(const SplitTimes& split);
 
 }  // namespace fabric::bench

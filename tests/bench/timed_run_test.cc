@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "fabric/sim/state.h"
@@ -85,6 +86,61 @@ TEST(TimeSteps, ACatchRaisesTheZeroGuessResidualTheToleranceIsRelativeTo) {
   ASSERT_GT(quiet.size(), 100u);
   std::nth_element(quiet.begin(), quiet.begin() + quiet.size() / 2, quiet.end());
   EXPECT_GT(catches / caught_steps, 2.0 * quiet[quiet.size() / 2]);
+}
+
+// n steps of a split, each of k PCG iterations in `solves` solves that took `us` µs
+void AddSteps(SplitTimes& s, int k, double us, int n, int solves = 1) {
+  for (int j = 0; j < n; ++j) {
+    s.pcg_us.push_back(us);
+    s.iterations.push_back(k);
+    s.solves.push_back(solves);
+  }
+}
+
+// single-solve steps on the line fixed + k * per_iteration µs at k = 5..20, per_count at each
+SplitTimes LineSplit(double fixed, double per_iteration, int per_count) {
+  SplitTimes s;
+  for (int k = 5; k <= 20; ++k) AddSteps(s, k, fixed + k * per_iteration, per_count);
+  return s;
+}
+
+TEST(FitPcgCost, RecoversTheLineThroughTheStepsThatSolvedOnce) {
+  SplitTimes s = LineSplit(180.0, 60.0, 5);
+  // a step the machine delayed tenfold at each count, and steps that solved twice (their time
+  // holds two builds and two starts) far off the line: neither may move it
+  for (int k = 5; k <= 20; ++k) {
+    AddSteps(s, k, 10 * (180.0 + k * 60.0), 1);
+    AddSteps(s, k, 5000.0, 1, 2);
+  }
+  const PcgCost c = FitPcgCost(s);
+  ASSERT_TRUE(c.valid);
+  EXPECT_NEAR(c.fixed_us, 180.0, 1e-9);
+  EXPECT_NEAR(c.iteration_us, 60.0, 1e-9);
+  EXPECT_EQ(c.steps, 16 * 6) << "every single-solve step, the delayed ones included";
+}
+
+TEST(FitPcgCost, WeightsEachCountByItsSteps) {
+  // 30 steps of 6 iterations, 3 of 20 on a line with them, 3 of 12 well above that line: the
+  // fit keeps closer to the crowded count than to the sparse one off the line
+  SplitTimes s;
+  AddSteps(s, 6, 500.0, 30);
+  AddSteps(s, 20, 1200.0, 3);
+  AddSteps(s, 12, 1100.0, 3);
+  const PcgCost c = FitPcgCost(s);
+  ASSERT_TRUE(c.valid);
+  EXPECT_LT(std::abs(c.fixed_us + 6 * c.iteration_us - 500.0), std::abs(c.fixed_us + 12 * c.iteration_us - 1100.0));
+}
+
+TEST(FitPcgCost, NeedsTwoIterationCountsOfThreeStepsEach) {
+  SplitTimes s;
+  AddSteps(s, 8, 400.0, 50);
+  AddSteps(s, 16, 900.0, 2);  // too few steps to give this count's median
+  EXPECT_FALSE(FitPcgCost(s).valid);
+  EXPECT_FALSE(FitPcgCost(SplitTimes{}).valid);
+  AddSteps(s, 16, 900.0, 1);
+  const PcgCost c = FitPcgCost(s);
+  ASSERT_TRUE(c.valid);
+  EXPECT_NEAR(c.iteration_us, 500.0 / 8, 1e-9);
 }
 
 }  // namespace
