@@ -23,7 +23,7 @@ const char* const kScalingHelp =
     "  part and its cost per iteration in the step (a line through that pass's steps). --quick:\n"
     "  16² and 32², 300 steps. --steps N: timed steps per size (default 1500, 1000 at 128²),\n"
     "  after 500 untimed steps. --size N: that grid only.\n"
-    "  Writes scaling.csv, scaling_{split,parts,tail}.svg, scaling.md; with --per-step also\n"
+    "  Writes scaling.csv, scaling_{split,parts,tail,pcg_line}.svg, scaling.md; with --per-step also\n"
     "  scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
     "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail), its\n"
     "  PCG solves, the start's residual over the zero guess's, the zero guess's residual (the\n"
@@ -58,6 +58,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   Series update = NamedSeries("update (contacts, forces, rotations, assembly)"), pcg = NamedSeries("PCG (preconditioner and solve)"),
          rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
+  std::vector<Series> pcg_lines;  // each size's points of the PCG's time against its iterations, and the line
   std::string table =
       "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG: fixed part + per iteration | PCG "
       "iterations (median) | steps at the iteration cap | contact vertices (mean) | heap per vertex |\n"
@@ -119,6 +120,18 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
       }
       report.Csv("scaling_steps_" + std::to_string(n) + ".csv", steps_csv);
     }
+    if (cost.valid) {
+      Series points = NamedSeries(std::to_string(n) + "² (median of each count)", Mark::kPoints);
+      points.x = cost.counts, points.y = cost.medians;
+      Series line = NamedSeries(std::to_string(n) + "²: " + Micros(cost.fixed_us) + " + " +
+                                Micros(cost.iteration_us) + " an iteration", Mark::kLine);
+      for (double k = cost.counts.front(); k <= cost.counts.back(); k += 1.0) {
+        line.x.push_back(k);
+        line.y.push_back(cost.fixed_us + k * cost.iteration_us);
+      }
+      pcg_lines.push_back(std::move(points));
+      pcg_lines.push_back(std::move(line));
+    }
     cats.push_back(std::to_string(n) + "²");
     update.y.push_back(su.median);
     pcg.y.push_back(sp.median);
@@ -164,6 +177,14 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   parts.series[0].name = "whole step";
   for (size_t k = 1; k < parts.series.size(); ++k) parts.series[k].x = med.x;
   report.Svg("scaling_parts.svg", RenderLinePlot(parts));
+  LinePlot pcg_line;
+  pcg_line.title = "The PCG's time in the step against its iterations, figure-8 scene, " +
+                   std::to_string(options.threads) + " thread";
+  pcg_line.x_label = "PCG iterations of the step (one solve)";
+  pcg_line.y_label = "PCG phase (µs)";
+  pcg_line.log_y = true;
+  pcg_line.series = pcg_lines;
+  report.Svg("scaling_pcg_line.svg", RenderLinePlot(pcg_line));
 
   report.Text("Figure-8 scene (examples/figure8-press.json, any resolution): 20 x 20 cm, the paper's cloth "
               "(density 0.2 kg/m², stretch 500/400/40 N/m, Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity "
@@ -180,7 +201,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               "iterations, as the fingertip catches and lets go of vertices). Heap per vertex: the "
               "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "
               "(the paper's model: 607 floats per vertex).\n\n" + table +
-              "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n\n");
+              "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n"
+              "![PCG line](perf/scaling_pcg_line.svg)\n\n");
   return report.Finish() ? 0 : 1;
 }
 

@@ -101,10 +101,12 @@ PcgCost FitPcgCost(const SplitTimes& split) {
     const double n = static_cast<double>(times.size()), y = Summarise(times).median;
     w += n, sx += n * count, sy += n * y, sxx += n * count * count, sxy += n * count * y;
     cost.steps += static_cast<long>(times.size());
+    cost.counts.push_back(count);
+    cost.medians.push_back(y);
     ++points;
   }
   const double spread = w * sxx - sx * sx;
-  if (points < 2 || spread <= 0.0) return PcgCost{};
+  if (points < 2 || spread <= 0.0) return PcgCost{};  // the points stay out too
   cost.iteration_us = (w * sxy - sx * sy) / spread;
   cost.fixed_us = (sy - cost.iteration_us * sx) / w;
   cost.valid = true;

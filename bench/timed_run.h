@@ -46,6 +46,7 @@ struct PcgCost {
   double fixed_us = 0.0;      // the preconditioner's build, b, the first residuals and sweeps
   double iteration_us = 0.0;  // one more iteration
   long steps = 0;             // the steps the line went through
+  std::vector<double> counts, medians;  // its points: iteration counts and their median times, µs
 };
 PcgCost FitPcgCost(const SplitTimes& split);
 
