@@ -19,11 +19,11 @@ const char* const kScalingHelp =
     "  paper's cloth with bending and viscosity, edges x- and y- pinned, dt 1 ms, PCG tolerance T,\n"
     "  default 1e-3, at most N iterations a step, default 100) while its fingertip presses and\n"
     "  strokes (t = 0.5 s to 2 s): median, p99, p99.9 of every step timed alone, and the split\n"
-    "  into update / PCG / rest (medians of a second, instrumented pass), with the PCG's fixed\n"
-    "  part and its cost per iteration in the step (a line through that pass's steps). --quick:\n"
+    "  into update / PCG / rest (medians of a second, instrumented pass); and the line of the\n"
+    "  step's time against its PCG iterations (the work besides them, and one more). --quick:\n"
     "  16² and 32², 300 steps. --steps N: timed steps per size (default 1500, 1000 at 128²),\n"
     "  after 500 untimed steps. --size N: that grid only.\n"
-    "  Writes scaling.csv, scaling_{split,parts,tail,pcg_line}.svg, scaling.md; with --per-step also\n"
+    "  Writes scaling.csv, scaling_{split,parts,tail,iterations}.svg, scaling.md; with --per-step also\n"
     "  scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
     "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail), its\n"
     "  PCG solves, the start's residual over the zero guess's, the zero guess's residual (the\n"
@@ -52,15 +52,15 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   CsvWriter csv({"n", "vertices", "threads", "components", "timed_steps", "median_us", "p99_us", "p999_us", "mean_us",
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
-                 "energy_corrected", "heap_bytes_per_vertex", "contact_vertices_mean", "pcg_fixed_us",
-                 "pcg_iteration_us"});
+                 "energy_corrected", "heap_bytes_per_vertex", "contact_vertices_mean", "step_fixed_us",
+                 "step_iteration_us"});
   std::vector<std::string> cats;
   Series update = NamedSeries("update (contacts, forces, rotations, assembly)"), pcg = NamedSeries("PCG (preconditioner and solve)"),
          rest = NamedSeries("rest");
   Series med = NamedSeries("median"), p99 = NamedSeries("p99"), p999 = NamedSeries("p99.9");
-  std::vector<Series> pcg_lines;  // each size's points of the PCG's time against its iterations, and the line
+  std::vector<Series> iteration_lines;  // each size's step time against its iterations: points, line
   std::string table =
-      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | PCG: fixed part + per iteration | PCG "
+      "| vertices | timed steps | median | p99 | p99.9 | update | PCG | rest | step: other work + per iteration | PCG "
       "iterations (median) | steps at the iteration cap | contact vertices (mean) | heap per vertex |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Progress bar("scaling", total, options.progress);
@@ -96,8 +96,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     const TimeStats st = Summarise(times.step_us), it = Summarise(times.iterations);
     const TimeStats ss = Summarise(split.step_us), su = Summarise(split.update_us), sp = Summarise(split.pcg_us),
                     sr = Summarise(split.rest_us);
-    const PcgCost cost = FitPcgCost(split);
-    auto if_valid = [&](double v) { return cost.valid ? CsvNumber(v) : std::string(); };
+    const IterationLine line = FitIterationLine(times.iterations, times.solves, times.step_us);
+    auto if_valid = [&](double v) { return line.valid ? CsvNumber(v) : std::string(); };
     std::string comps;
     for (const std::string& c : model->components.Names()) comps += (comps.empty() ? "" : "+") + c;
     csv.Row({std::to_string(n), std::to_string(model->num_vertices), std::to_string(options.threads), comps,
@@ -106,7 +106,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
              std::to_string(times.energy_corrected), CsvNumber(bytes_per_vertex),
-             CsvNumber(Summarise(times.contacts).mean), if_valid(cost.fixed_us), if_valid(cost.iteration_us)});
+             CsvNumber(Summarise(times.contacts).mean), if_valid(line.fixed_us), if_valid(line.iteration_us)});
     if (options.per_step) {
       CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
                               "solves", "start_residual_ratio", "zero_guess_residual", "plane"});
@@ -120,17 +120,17 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
       }
       report.Csv("scaling_steps_" + std::to_string(n) + ".csv", steps_csv);
     }
-    if (cost.valid) {
+    if (line.valid) {
       Series points = NamedSeries(std::to_string(n) + "² (median of each count)", Mark::kPoints);
-      points.x = cost.counts, points.y = cost.medians;
-      Series line = NamedSeries(std::to_string(n) + "²: " + Micros(cost.fixed_us) + " + " +
-                                Micros(cost.iteration_us) + " an iteration", Mark::kLine);
-      for (double k = cost.counts.front(); k <= cost.counts.back(); k += 1.0) {
-        line.x.push_back(k);
-        line.y.push_back(cost.fixed_us + k * cost.iteration_us);
+      points.x = line.counts, points.y = line.medians;
+      Series fit = NamedSeries(std::to_string(n) + "²: " + Micros(line.fixed_us) + " + " +
+                               Micros(line.iteration_us) + " an iteration", Mark::kLine);
+      for (double k = line.counts.front(); k <= line.counts.back(); k += 1.0) {
+        fit.x.push_back(k);
+        fit.y.push_back(line.fixed_us + k * line.iteration_us);
       }
-      pcg_lines.push_back(std::move(points));
-      pcg_lines.push_back(std::move(line));
+      iteration_lines.push_back(std::move(points));
+      iteration_lines.push_back(std::move(fit));
     }
     cats.push_back(std::to_string(n) + "²");
     update.y.push_back(su.median);
@@ -143,7 +143,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     table += "| " + std::to_string(n) + "² = " + std::to_string(model->num_vertices) + " | " +
              std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
              Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) + " | " +
-             (cost.valid ? Micros(cost.fixed_us) + " + " + Micros(cost.iteration_us) : std::string("not fitted")) +
+             (line.valid ? Micros(line.fixed_us) + " + " + Micros(line.iteration_us) : std::string("not fitted")) +
              " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " | " +
              Fixed(Summarise(times.contacts).mean, 1) + " | " +
              Fixed(bytes_per_vertex, 0) + " B (" + Fixed(bytes_per_vertex / 8, 0) + " doubles) |\n";
@@ -177,14 +177,15 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
   parts.series[0].name = "whole step";
   for (size_t k = 1; k < parts.series.size(); ++k) parts.series[k].x = med.x;
   report.Svg("scaling_parts.svg", RenderLinePlot(parts));
-  LinePlot pcg_line;
-  pcg_line.title = "The PCG's time in the step against its iterations, figure-8 scene, " +
-                   std::to_string(options.threads) + " thread";
-  pcg_line.x_label = "PCG iterations of the step (one solve)";
-  pcg_line.y_label = "PCG phase (µs)";
-  pcg_line.log_y = true;
-  pcg_line.series = pcg_lines;
-  report.Svg("scaling_pcg_line.svg", RenderLinePlot(pcg_line));
+  LinePlot against_iterations;
+  against_iterations.title = "Step time against the step's PCG iterations, figure-8 scene, " +
+                             std::to_string(options.threads) + " thread";
+  against_iterations.x_label = "PCG iterations of the step (one solve)";
+  against_iterations.y_label = "wall time per step (µs)";
+  against_iterations.log_y = true;
+  against_iterations.series = iteration_lines;
+  against_iterations.lines = {{true, 1000.0, "1 ms (1 kHz)"}};
+  report.Svg("scaling_iterations.svg", RenderLinePlot(against_iterations));
 
   report.Text("Figure-8 scene (examples/figure8-press.json, any resolution): 20 x 20 cm, the paper's cloth "
               "(density 0.2 kg/m², stretch 500/400/40 N/m, Poisson 0.3, bending 1.5e-5/1.2e-5 N·m, viscosity "
@@ -195,14 +196,14 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
               " Each step is timed alone (steady_clock); the split comes from a second pass in which the step "
               "reads the clock at the end of its phases (sim::StepPhases: update = the contacts and "
               "ComputeForces, PCG = the preconditioner and the solves, rest = the rest, the energy guard "
-              "included). The PCG's fixed part (the preconditioner's build, b, the first residuals and sweeps) and "
-              "its cost per iteration, inside the step: the line through the split's steps that solved once, each "
-              "iteration count's median PCG time one point weighted by its steps (the steps run 6 to 30 or more "
-              "iterations, as the fingertip catches and lets go of vertices). Heap per vertex: the "
+              "included). The step's other work and its cost per PCG iteration: the line through the timed steps' "
+              "times against their iterations (the steps run from a few to 30 or more, as the fingertip catches "
+              "and lets go of vertices), over the steps that solved once, each count's median one point weighted "
+              "by its steps. Heap per vertex: the "
               "growth of glibc's heap in use (mallinfo2) over Compile + MakeState, divided by the vertex count "
               "(the paper's model: 607 floats per vertex).\n\n" + table +
               "\n![split](perf/scaling_split.svg)\n![parts](perf/scaling_parts.svg)\n![tail](perf/scaling_tail.svg)\n"
-              "![PCG line](perf/scaling_pcg_line.svg)\n\n");
+              "![iterations](perf/scaling_iterations.svg)\n\n");
   return report.Finish() ? 0 : 1;
 }
 

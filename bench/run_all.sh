@@ -72,8 +72,8 @@ run_mode stability
 # every stability cell again on the two-thread step
 $bin stability $quick --threads 2 --out "$out/threads2" || echo "run_all: two-thread stability failed"
 run_mode work
-# the cost of a PCG iteration and of the solve's fixed part at the targets' sizes with warm
-# caches, beside the same costs inside the step (the scaling runs' line) in the room each target
+# the cost of a PCG iteration, of the solve's fixed part and of the preconditioner's build at the
+# targets' sizes with warm caches, beside the scaling runs' own line in the room each target
 # leaves for iterations (room() below); size:threads:rounds
 room_runs="32:1:30 64:2:15 128:1:6 128:2:6"
 [ -n "$quick" ] && room_runs="32:1:5"
@@ -163,13 +163,13 @@ targets() {
   fi
   echo "| memory per vertex and flops per step against the paper's model, with instruction counts | see the last section | reported |"
 }
-# How many PCG iterations fit in each target's step time once the step's other work is done:
-# the budget, less the update and the rest (the scaling runs' medians) and the PCG's fixed part,
-# over one iteration (the scaling runs' line through the PCG's time against its iterations);
-# fabric-bench solve's warm minimums beside, its fixed part with the preconditioner's build
+# How many PCG iterations fit in each target's step time: the budget less the step's other
+# work, over one iteration, both from the scaling runs' line of the step's time against its
+# iterations; beside them the same from parts (the split's update and rest, fabric-bench
+# solve's warm minimums of the preconditioner's build, the fixed part and the iteration)
 room() {
-  echo "| target | threads | step time | update + rest (median) | the PCG's fixed part, in the step (warm) | one iteration, in the step (warm) | iterations that fit | the median step's iterations |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| target | threads | step time | the step's work besides the iterations, in the step (from parts) | one iteration, in the step (warm) | iterations that fit | the median step's iterations |"
+  echo "|---|---|---|---|---|---|---|"
   local r n t rounds budget name sc so
   for r in $room_runs; do
     IFS=: read -r n t rounds <<< "$r"
@@ -185,16 +185,16 @@ room() {
     [ -f "$sc" ] && [ -f "$so" ] || continue
     awk -F, -v n="$n" -v t="$t" -v budget="$budget" -v name="$name" '
       FNR == 1 { file++ }
-      file == 1 && FNR > 1 && $1 == n { other = $13 + $15; iterations = $16; fixed = $23; iteration = $24 }
-      file == 2 && FNR > 1 { warm_iteration = $8; warm_fixed = $10 + $12 }
+      file == 1 && FNR > 1 && $1 == n { parts = $13 + $15; iterations = $16; other = $23; iteration = $24 }
+      file == 2 && FNR > 1 { warm_iteration = $8; parts += $10 + $12 }
       END {
-        if (other == "") exit
+        if (iterations == "") exit
         if (iteration == "" || iteration <= 0) {
-          printf "| %s | %d | %d µs | %.0f µs | not fitted | not fitted | | %d |\n", name, t, budget, other, iterations
+          printf "| %s | %d | %d µs | not fitted (%.0f µs) | not fitted (%.1f µs) | | %d |\n", name, t, budget, parts, warm_iteration, iterations
           exit
         }
-        fit = (budget - other - fixed) / iteration
-        printf "| %s | %d | %d µs | %.0f µs | %.0f µs (%.0f µs) | %.1f µs (%.1f µs) | %.1f | %d |\n", name, t, budget, other, fixed, warm_fixed, iteration, warm_iteration, (fit > 0 ? fit : 0), iterations }' "$sc" "$so"
+        fit = (budget - other) / iteration
+        printf "| %s | %d | %d µs | %.0f µs (%.0f µs) | %.1f µs (%.1f µs) | %.1f | %d |\n", name, t, budget, other, parts, iteration, warm_iteration, (fit > 0 ? fit : 0), iterations }' "$sc" "$so"
   done
 }
 mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
@@ -217,7 +217,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo
   echo "Where the figures and the misses come from, measured and written up in [architecture-notes.md](architecture-notes.md) (the rows on the SSOR preconditioner, on its single-precision sweeps and on the PCG's start): a one-thread solve at the timing scenes' tolerance runs the SSOR sweeps in floats, a vertex and its partner in one AVX register, which took the 32² step's median 6 % and its p99.9 17 % below the double sweeps' in the same hour (eight alternated rounds on 21-12-2026) (alternated runs, \`--double-sweeps\`); this machine's speed drifts 10-20 % from hour to hour, so a single run's figures near a target can fall on either side of it (\`bench/ab_compare.sh\` compares two builds within the hour). The 32² tail is the few steps after each contact event (the fingertip catching or letting go of a vertex), which take 20-28 PCG iterations from a start a third to half as poor as none, and no start correction tried removes them (local, coarse and recycled-Krylov starts, each solved exactly); at 64² and 128² the step is the PCG's iteration count, which a smoothed-aggregation V-cycle halves at every size, at 2.4-2.5 times an SSOR iteration's cost (timed on a probe). A real-time cap on the PCG's iterations bounds that tail instead (the rows at a cap of 16: \`fabric-bench scaling --size 32 --max-iterations 16\`): the steps it stops early are the tail's, what that costs the finger force is the accuracy section's stroke case (its cap sweep), and the median step, which takes 6 iterations, stays as it is. The room the targets leave for PCG iterations is the table below, and why no preconditioner probed here fits it at 64² and 128² is in [architecture-notes.md](architecture-notes.md#the-two-grids-coarse-update-and-the-room-the-targets-leave)."
   echo
-  echo "How many PCG iterations each target's step time leaves room for, once the step's other work is done. All of it is measured inside the real step, in the scaling runs below: the update and the rest are their medians, and the PCG's fixed part (the preconditioner's build, the right-hand side, the first residuals and sweeps) and one iteration are the line through the PCG's time against its iterations over the steps that solved once (the scaling table's column of the two). In brackets, the same two from \`fabric-bench solve --size N --threads T\` ([solve/](perf/solve/)): minimums over one step's preconditioner built and its system solved again and again with warm caches:"
+  echo "How many PCG iterations each target's step time leaves room for, once the step's other work is done. Both figures come from the scaling runs below, inside the real step: the line through each timed step's time against its PCG iterations, over the steps that solved once (each count's median a point; the scaling table's column and [scaling_iterations.svg](perf/scaling_iterations.svg)), whose intercept is the work besides the iterations and whose slope is one iteration. In brackets, the same from parts: the split's median update and rest plus \`fabric-bench solve --size N --threads T\`'s minimums of the preconditioner's build and the solve's fixed part, and that mode's iteration ([solve/](perf/solve/)), a system built and solved again and again with warm caches:"
   echo
   room
   echo

@@ -80,37 +80,35 @@ SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, lo
     t.pcg_us.push_back(p.pcg_us);
     t.rest_us.push_back(p.rest_us);
     t.iterations.push_back(state.last_solve.iterations);
-    t.solves.push_back(state.last_solve.solves);
     if (progress && (k & 15) == 0) progress(k + 1);
   }
   state.time_phases = false;
   return t;
 }
 
-PcgCost FitPcgCost(const SplitTimes& split) {
-  std::map<double, std::vector<double>> by_count;  // iterations -> the PCG phase's times
-  for (size_t k = 0; k < split.pcg_us.size(); ++k) {
-    if (split.solves[k] == 1.0) by_count[split.iterations[k]].push_back(split.pcg_us[k]);
+IterationLine FitIterationLine(const std::vector<double>& iterations, const std::vector<double>& solves,
+                               const std::vector<double>& us) {
+  std::map<double, std::vector<double>> by_count;  // iterations -> the steps' times
+  for (size_t k = 0; k < us.size(); ++k) {
+    if (solves[k] == 1.0) by_count[iterations[k]].push_back(us[k]);
   }
   // weighted least squares through (count, median time), weight = the count's steps
   double w = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int points = 0;
-  PcgCost cost;
+  IterationLine line;
   for (auto& [count, times] : by_count) {
     if (times.size() < 3) continue;
     const double n = static_cast<double>(times.size()), y = Summarise(times).median;
     w += n, sx += n * count, sy += n * y, sxx += n * count * count, sxy += n * count * y;
-    cost.steps += static_cast<long>(times.size());
-    cost.counts.push_back(count);
-    cost.medians.push_back(y);
-    ++points;
+    line.steps += static_cast<long>(times.size());
+    line.counts.push_back(count);
+    line.medians.push_back(y);
   }
   const double spread = w * sxx - sx * sx;
-  if (points < 2 || spread <= 0.0) return PcgCost{};  // the points stay out too
-  cost.iteration_us = (w * sxy - sx * sy) / spread;
-  cost.fixed_us = (sy - cost.iteration_us * sx) / w;
-  cost.valid = true;
-  return cost;
+  if (line.counts.size() < 2 || spread <= 0.0) return IterationLine{};
+  line.iteration_us = (w * sxy - sx * sy) / spread;
+  line.fixed_us = (sy - line.iteration_us * sx) / w;
+  line.valid = true;
+  return line;
 }
 
 }  // namespace fabric::bench

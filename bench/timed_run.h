@@ -32,22 +32,23 @@ StepTimes TimeSteps(const sim::Model& model, sim::State& state, long warmup, lon
 struct SplitTimes {
   std::vector<double> step_us, update_us, pcg_us, rest_us;
   std::vector<double> iterations;  // PCG iterations of each measured step
-  std::vector<double> solves;      // its PCG solves (each builds the preconditioner again)
 };
 SplitTimes TimeSplit(const sim::Model& model, sim::State& state, long warmup, long steps,
                      const std::function<void(long)>& progress);
 
-// The PCG phase's cost inside the real step, with the caches as the step's other work leaves
-// them: the line pcg_us = fixed_us + iterations * iteration_us through the steps that solved
-// once. Each iteration count's median time is one point, weighted by its steps, so a step the
-// machine delayed moves no point. valid is false with fewer than two counts of three steps.
-struct PcgCost {
+// A step's time against its PCG iterations, in the real step with the caches as its other work
+// leaves them: the line us = fixed_us + iterations * iteration_us through the steps that solved
+// once (a second solve builds the preconditioner and starts again). Each iteration count's
+// median time is one point, weighted by its steps, so a step the machine delayed moves no point.
+// valid is false with fewer than two counts of three steps each.
+struct IterationLine {
   bool valid = false;
-  double fixed_us = 0.0;      // the preconditioner's build, b, the first residuals and sweeps
+  double fixed_us = 0.0;      // all the work besides the iterations
   double iteration_us = 0.0;  // one more iteration
   long steps = 0;             // the steps the line went through
   std::vector<double> counts, medians;  // its points: iteration counts and their median times, µs
 };
-PcgCost FitPcgCost(const SplitTimes& split);
+IterationLine FitIterationLine(const std::vector<double>& iterations, const std::vector<double>& solves,
+                               const std::vector<double>& us);
 
 }  // namespace fabric::bench

@@ -88,59 +88,77 @@ TEST(TimeSteps, ACatchRaisesTheZeroGuessResidualTheToleranceIsRelativeTo) {
   EXPECT_GT(catches / caught_steps, 2.0 * quiet[quiet.size() / 2]);
 }
 
-// n steps of a split, each of k PCG iterations in `solves` solves that took `us` µs
-void AddSteps(SplitTimes& s, int k, double us, int n, int solves = 1) {
-  for (int j = 0; j < n; ++j) {
-    s.pcg_us.push_back(us);
-    s.iterations.push_back(k);
-    s.solves.push_back(solves);
+// Steps as the line fit reads them: each one's iterations, solves and time
+struct Steps {
+  std::vector<double> iterations, solves, us;
+  // n steps of k PCG iterations in `solves` solves that took `time` µs
+  void Add(int k, double time, int n, int solve_count = 1) {
+    for (int j = 0; j < n; ++j) {
+      iterations.push_back(k);
+      solves.push_back(solve_count);
+      us.push_back(time);
+    }
   }
-}
+  IterationLine Fit() const { return FitIterationLine(iterations, solves, us); }
+};
 
 // single-solve steps on the line fixed + k * per_iteration µs at k = 5..20, per_count at each
-SplitTimes LineSplit(double fixed, double per_iteration, int per_count) {
-  SplitTimes s;
-  for (int k = 5; k <= 20; ++k) AddSteps(s, k, fixed + k * per_iteration, per_count);
+Steps OnALine(double fixed, double per_iteration, int per_count) {
+  Steps s;
+  for (int k = 5; k <= 20; ++k) s.Add(k, fixed + k * per_iteration, per_count);
   return s;
 }
 
-TEST(FitPcgCost, RecoversTheLineThroughTheStepsThatSolvedOnce) {
-  SplitTimes s = LineSplit(180.0, 60.0, 5);
+TEST(FitIterationLine, RecoversTheLineThroughTheStepsThatSolvedOnce) {
+  Steps s = OnALine(180.0, 60.0, 5);
   // a step the machine delayed tenfold at each count, and steps that solved twice (their time
   // holds two builds and two starts) far off the line: neither may move it
   for (int k = 5; k <= 20; ++k) {
-    AddSteps(s, k, 10 * (180.0 + k * 60.0), 1);
-    AddSteps(s, k, 5000.0, 1, 2);
+    s.Add(k, 10 * (180.0 + k * 60.0), 1);
+    s.Add(k, 5000.0, 1, 2);
   }
-  const PcgCost c = FitPcgCost(s);
-  ASSERT_TRUE(c.valid);
-  EXPECT_NEAR(c.fixed_us, 180.0, 1e-9);
-  EXPECT_NEAR(c.iteration_us, 60.0, 1e-9);
-  EXPECT_EQ(c.steps, 16 * 6) << "every single-solve step, the delayed ones included";
+  const IterationLine line = s.Fit();
+  ASSERT_TRUE(line.valid);
+  EXPECT_NEAR(line.fixed_us, 180.0, 1e-9);
+  EXPECT_NEAR(line.iteration_us, 60.0, 1e-9);
+  EXPECT_EQ(line.steps, 16 * 6) << "every single-solve step, the delayed ones included";
+  ASSERT_EQ(line.counts.size(), 16u);
+  EXPECT_EQ(line.counts.front(), 5.0);
+  EXPECT_EQ(line.medians.front(), 180.0 + 5 * 60.0);
 }
 
-TEST(FitPcgCost, WeightsEachCountByItsSteps) {
+TEST(FitIterationLine, WeightsEachCountByItsSteps) {
   // 30 steps of 6 iterations, 3 of 20 on a line with them, 3 of 12 well above that line: the
   // fit keeps closer to the crowded count than to the sparse one off the line
-  SplitTimes s;
-  AddSteps(s, 6, 500.0, 30);
-  AddSteps(s, 20, 1200.0, 3);
-  AddSteps(s, 12, 1100.0, 3);
-  const PcgCost c = FitPcgCost(s);
-  ASSERT_TRUE(c.valid);
-  EXPECT_LT(std::abs(c.fixed_us + 6 * c.iteration_us - 500.0), std::abs(c.fixed_us + 12 * c.iteration_us - 1100.0));
+  Steps s;
+  s.Add(6, 500.0, 30);
+  s.Add(20, 1200.0, 3);
+  s.Add(12, 1100.0, 3);
+  const IterationLine line = s.Fit();
+  ASSERT_TRUE(line.valid);
+  EXPECT_LT(std::abs(line.fixed_us + 6 * line.iteration_us - 500.0),
+            std::abs(line.fixed_us + 12 * line.iteration_us - 1100.0));
 }
 
-TEST(FitPcgCost, NeedsTwoIterationCountsOfThreeStepsEach) {
-  SplitTimes s;
-  AddSteps(s, 8, 400.0, 50);
-  AddSteps(s, 16, 900.0, 2);  // too few steps to give this count's median
-  EXPECT_FALSE(FitPcgCost(s).valid);
-  EXPECT_FALSE(FitPcgCost(SplitTimes{}).valid);
-  AddSteps(s, 16, 900.0, 1);
-  const PcgCost c = FitPcgCost(s);
-  ASSERT_TRUE(c.valid);
-  EXPECT_NEAR(c.iteration_us, 500.0 / 8, 1e-9);
+TEST(FitIterationLine, NeedsTwoIterationCountsOfThreeStepsEach) {
+  Steps s;
+  s.Add(8, 400.0, 50);
+  s.Add(16, 900.0, 2);  // too few steps to give this count's median
+  EXPECT_FALSE(s.Fit().valid);
+  EXPECT_FALSE(Steps{}.Fit().valid);
+  s.Add(16, 900.0, 1);
+  const IterationLine line = s.Fit();
+  ASSERT_TRUE(line.valid);
+  EXPECT_NEAR(line.iteration_us, 500.0 / 8, 1e-9);
+}
+
+// the real step: the 16² stroke's steps run different counts, and each one more costs time
+TEST(FitIterationLine, FitsTheTimedStroke) {
+  const StepTimes t = TimeStroke();
+  const IterationLine line = FitIterationLine(t.iterations, t.solves, t.step_us);
+  ASSERT_TRUE(line.valid) << "the stroke's steps ran too few distinct iteration counts";
+  EXPECT_GE(line.counts.size(), 3u);
+  EXPECT_GT(line.steps, 600);
 }
 
 }  // namespace
