@@ -53,7 +53,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
                  "max_us", "split_steps", "split_step_median_us", "update_median_us", "pcg_median_us",
                  "rest_median_us", "pcg_iterations_median", "pcg_iterations_mean", "not_converged", "rejected",
                  "energy_corrected", "heap_bytes_per_vertex", "contact_vertices_mean", "step_fixed_us",
-                 "step_iteration_us"});
+                 "step_iteration_us", "pcg_iterations_p999"});
   std::vector<std::string> cats;
   Series update = NamedSeries("update (contacts, forces, rotations, assembly)"), pcg = NamedSeries("PCG (preconditioner and solve)"),
          rest = NamedSeries("rest");
@@ -106,7 +106,7 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
              std::to_string(times.energy_corrected), CsvNumber(bytes_per_vertex),
-             CsvNumber(Summarise(times.contacts).mean), if_valid(line.fixed_us), if_valid(line.iteration_us)});
+             CsvNumber(Summarise(times.contacts).mean), if_valid(line.fixed_us), if_valid(line.iteration_us), CsvNumber(it.p999)});
     if (options.per_step) {
       CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
                               "solves", "start_residual_ratio", "zero_guess_residual", "plane"});

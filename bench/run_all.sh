@@ -168,7 +168,7 @@ targets() {
 # iterations; beside them the same from parts (the split's update and rest, fabric-bench
 # solve's warm minimums of the preconditioner's build, the fixed part and the iteration)
 room() {
-  echo "| target | threads | step time | the step's work besides the iterations, in the step (from parts) | one iteration, in the step (warm) | iterations that fit | the median step's iterations |"
+  echo "| target | threads | step time | the step's work besides the iterations, in the step (from parts) | one iteration, in the step (warm) | iterations that fit | the step's iterations, median / p99.9 |"
   echo "|---|---|---|---|---|---|---|"
   local r n t rounds budget name sc so
   for r in $room_runs; do
@@ -185,16 +185,16 @@ room() {
     [ -f "$sc" ] && [ -f "$so" ] || continue
     awk -F, -v n="$n" -v t="$t" -v budget="$budget" -v name="$name" '
       FNR == 1 { file++ }
-      file == 1 && FNR > 1 && $1 == n { parts = $13 + $15; iterations = $16; other = $23; iteration = $24 }
+      file == 1 && FNR > 1 && $1 == n { parts = $13 + $15; iterations = sprintf("%d / %.0f", $16, $25); other = $23; iteration = $24 }
       file == 2 && FNR > 1 { warm_iteration = $8; parts += $10 + $12 }
       END {
         if (iterations == "") exit
         if (iteration == "" || iteration <= 0) {
-          printf "| %s | %d | %d µs | not fitted (%.0f µs) | not fitted (%.1f µs) | | %d |\n", name, t, budget, parts, warm_iteration, iterations
+          printf "| %s | %d | %d µs | not fitted (%.0f µs) | not fitted (%.1f µs) | | %s |\n", name, t, budget, parts, warm_iteration, iterations
           exit
         }
         fit = (budget - other) / iteration
-        printf "| %s | %d | %d µs | %.0f µs (%.0f µs) | %.1f µs (%.1f µs) | %.1f | %d |\n", name, t, budget, other, parts, iteration, warm_iteration, (fit > 0 ? fit : 0), iterations }' "$sc" "$so"
+        printf "| %s | %d | %d µs | %.0f µs (%.0f µs) | %.1f µs (%.1f µs) | %.1f | %s |\n", name, t, budget, other, parts, iteration, warm_iteration, (fit > 0 ? fit : 0), iterations }' "$sc" "$so"
   done
 }
 mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
@@ -221,7 +221,7 @@ mem=$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)
   echo
   room
   echo
-  echo "The 64² target is on its p99.9 step, whose iterations are the contact events' (up to 38 at 64² in the probes of architecture-notes.md), well above the median's."
+  echo "The 64² target is on its p99.9 step, whose iterations are the contact events' (the fingertip catching or letting go of vertices), well above the median's."
   echo
   for mode in scaling trimming peers accuracy stability work; do
     case $mode in
