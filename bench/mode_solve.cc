@@ -1,8 +1,8 @@
 // solve: the cost of one PCG iteration, of the solve's fixed part (the right-hand side, the
 // first residuals, the first sweeps) and of the preconditioner's build before it, from the same
-// linear system built and solved again and again with warm caches. A step's time mixes the machine's drift with the work; these minimums over many
-// repeats resolve a change of a few per cent when two builds are run one after the other
-// (bench/README.md).
+// linear system built and solved again and again with warm caches. A step's time mixes the
+// machine's drift with the work; these minimums over many repeats resolve a change of a few per
+// cent when two builds are run one after the other (bench/README.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -81,7 +81,8 @@ int RunSolve(const BenchOptions& options, const std::string& command) {
     // the step's own build again (it reads the stiffness blocks, writes the sweeps' factors)
     const auto b0 = Clock::now();
     for (int s = 0; s < kSolvesPerRound; ++s) sim::internal::BuildPreconditioner(capped, state);
-    build_us = std::min(build_us, std::chrono::duration<double, std::micro>(Clock::now() - b0).count() / kSolvesPerRound);
+    const double build_round_us = std::chrono::duration<double, std::micro>(Clock::now() - b0).count();
+    build_us = std::min(build_us, build_round_us / kSolvesPerRound);
     for (int c = 0; c < 2; ++c) {
       Clock::duration spent{};
       for (int s = 0; s < kSolvesPerRound; ++s) {
