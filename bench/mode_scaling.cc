@@ -23,8 +23,8 @@ const char* const kScalingHelp =
     "  step's time against its PCG iterations (the work besides them, and one more). --quick:\n"
     "  16² and 32², 300 steps. --steps N: timed steps per size (default 1500, 1000 at 128²),\n"
     "  after 500 untimed steps. --size N: that grid only.\n"
-    "  Writes scaling.csv, scaling_{split,parts,tail,iterations}.svg, scaling.md; with --per-step also\n"
-    "  scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
+    "  Writes scaling.csv, scaling_{split,parts,tail,iterations}.svg, scaling.md; with --per-step\n"
+    "  also scaling_steps_N.csv: each timed step's time, PCG iterations, contact vertices and the\n"
     "  vertices the fingertip caught and let go of in it (the events behind the PCG's tail), its\n"
     "  PCG solves, the start's residual over the zero guess's, the zero guess's residual (the\n"
     "  tolerance's reference, in the preconditioner's norm) and whether it started in the plane.\n";
