@@ -106,7 +106,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
              CsvNumber(su.median), CsvNumber(sp.median), CsvNumber(sr.median), CsvNumber(it.median),
              CsvNumber(it.mean), std::to_string(times.not_converged), std::to_string(times.rejected),
              std::to_string(times.energy_corrected), CsvNumber(bytes_per_vertex),
-             CsvNumber(Summarise(times.contacts).mean), if_valid(line.fixed_us), if_valid(line.iteration_us), CsvNumber(it.p999)});
+             CsvNumber(Summarise(times.contacts).mean), if_valid(line.fixed_us), if_valid(line.iteration_us),
+             CsvNumber(it.p999)});
     if (options.per_step) {
       CsvWriter steps_csv({"step", "time_s", "step_us", "pcg_iterations", "contact_vertices", "caught", "released",
                               "solves", "start_residual_ratio", "zero_guess_residual", "plane"});
@@ -142,7 +143,8 @@ int RunScaling(const BenchOptions& options, const std::string& command) {
     p999.x.push_back(nv), p999.y.push_back(st.p999);
     table += "| " + std::to_string(n) + "² = " + std::to_string(model->num_vertices) + " | " +
              std::to_string(st.samples) + " | " + Micros(st.median) + " | " + Micros(st.p99) + " | " +
-             Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " + Micros(sr.median) + " | " +
+             Micros(st.p999) + " | " + Micros(su.median) + " | " + Micros(sp.median) + " | " +
+             Micros(sr.median) + " | " +
              (line.valid ? Micros(line.fixed_us) + " + " + Micros(line.iteration_us) : std::string("not fitted")) +
              " | " + Fixed(it.median, 0) + " | " + std::to_string(times.not_converged) + " | " +
              Fixed(Summarise(times.contacts).mean, 1) + " | " +

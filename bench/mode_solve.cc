@@ -124,8 +124,8 @@ int RunSolve(const BenchOptions& options, const std::string& command) {
               "One iteration: " + Micros(per_iteration) + " (" + Fixed(1000.0 * per_iteration / nv, 2) +
               " ns a vertex). The fixed part (b, the first residuals and forward sweeps): " + Micros(fixed) +
               ". The preconditioner's build, which a step's solve runs first: " + Micros(build_us) + ".\n");
-  std::printf("%d², %d thread(s): iteration %.2f µs, fixed part %.1f µs (solves of %d and %d iterations: %.1f and %.1f µs), "
-              "build %.1f µs\n",
+  std::printf("%d², %d thread(s): iteration %.2f µs, fixed part %.1f µs (solves of %d and %d "
+              "iterations: %.1f and %.1f µs), build %.1f µs\n",
               co.n, model->solver.threads, per_iteration, fixed, ran[0], ran[1], best_us[0], best_us[1], build_us);
   return report.Finish() ? 0 : 1;
 }
