@@ -19,6 +19,13 @@ void DurationHistogram::Add(std::int64_t ns) noexcept {
   max_ns_ = std::max(max_ns_, ns);
 }
 
+void DurationHistogram::Clear() noexcept {
+  std::fill(bins_.begin(), bins_.end(), 0);
+  count_ = 0;
+  sum_ns_ = 0;
+  max_ns_ = 0;
+}
+
 std::int64_t DurationHistogram::Percentile(double q) const {
   if (count_ == 0) return 0;
   const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * count_));

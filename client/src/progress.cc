@@ -1,7 +1,6 @@
 #include "fabric/client/progress.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -23,9 +22,7 @@ double Us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
 ProgressMeter::ProgressMeter(std::int64_t period_ns, double interval_s, std::string remedies)
     : period_ns_(period_ns),
       interval_ns_(static_cast<std::int64_t>(interval_s * 1e9)),
-      remedies_(std::move(remedies)) {
-  step_ns_.reserve(static_cast<std::size_t>(std::max<std::int64_t>(interval_ns_ / period_ns_, 1)) + 16);
-}
+      remedies_(std::move(remedies)) {}
 
 std::optional<std::string> ProgressMeter::Add(const TickRecord& r) {
   if (session_start_ns_ < 0) {
@@ -36,14 +33,14 @@ std::optional<std::string> ProgressMeter::Add(const TickRecord& r) {
   }
   if (r.step_status != static_cast<std::int32_t>(sim::StepStatus::kOk)) ++unsettled_steps_;
   for (const Eigen::Vector3d& f : r.force) max_force_ = std::max(max_force_, f.norm());
-  step_ns_.push_back(r.step_ns);
+  step_time_.Add(r.step_ns);
   if (ticks_ == 0 || r.wake_ns - interval_start_ns_ < interval_ns_) return std::nullopt;
   std::string report = Report(r);
   interval_start_ns_ = r.wake_ns;
   misses_at_start_ = r.deadline_misses;
   ticks_ = unsettled_steps_ = 0;
   max_force_ = 0.0;
-  step_ns_.clear();
+  step_time_.Clear();
   return report;
 }
 
@@ -52,13 +49,7 @@ std::string ProgressMeter::Report(const TickRecord& last) {
   const double rate_hz = static_cast<double>(ticks_) / wall_s;
   // the loop counts a period's overrun after pushing its record: the last one's shows next time
   const std::int64_t missed = last.deadline_misses - misses_at_start_;
-  auto quantile = [&](double q) {
-    const auto k = static_cast<std::ptrdiff_t>(std::ceil(q * static_cast<double>(step_ns_.size()))) - 1;
-    auto at = step_ns_.begin() + std::clamp<std::ptrdiff_t>(k, 0, std::ssize(step_ns_) - 1);
-    std::nth_element(step_ns_.begin(), at, step_ns_.end());
-    return *at;
-  };
-  const std::int64_t median = quantile(0.5), p99 = quantile(0.99);
+  const std::int64_t median = step_time_.Percentile(0.5), p99 = step_time_.Percentile(0.99);
   const double missed_pct = 100.0 * static_cast<double>(missed) / static_cast<double>(ticks_);
   std::string line = Format(
       "fabric-client: %.1f s: %.1f Hz, deadlines missed %lld (%.1f %%), step median %.0f us, p99 "

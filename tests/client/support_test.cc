@@ -53,5 +53,21 @@ TEST(DurationHistogram, PercentilesAreBinUpperBounds) {
   EXPECT_EQ(DurationHistogram().Percentile(0.5), 0);
 }
 
+TEST(DurationHistogram, ClearForgetsEverySampleAndKeepsTheBins) {
+  DurationHistogram h(1000, 100);
+  for (int i = 1; i <= 100; ++i) h.Add(i * 1000);
+  h.Add(5'000'000);
+  h.Clear();
+  EXPECT_EQ(h.count(), 0u);
+  EXPECT_EQ(h.max_ns(), 0);
+  EXPECT_EQ(h.mean_ns(), 0.0);
+  EXPECT_EQ(h.Percentile(0.5), 0);
+  // the next interval's samples alone
+  for (int i = 0; i < 10; ++i) h.Add(3500);
+  EXPECT_EQ(h.count(), 10u);
+  EXPECT_EQ(h.Percentile(0.5), 3500);  // the bin [3, 4) µs, capped at the largest sample
+  EXPECT_EQ(h.Percentile(1.0), 3500);
+}
+
 }  // namespace
 }  // namespace fabric::client

@@ -14,6 +14,8 @@ class DurationHistogram {
   DurationHistogram(std::int64_t bin_ns = 1000, int num_bins = 50000);
 
   void Add(std::int64_t ns) noexcept;
+  // Empties it, keeping its bins (for a histogram of one interval after another).
+  void Clear() noexcept;
   std::uint64_t count() const { return count_; }
   std::int64_t max_ns() const { return max_ns_; }
   double mean_ns() const { return count_ ? static_cast<double>(sum_ns_) / count_ : 0.0; }

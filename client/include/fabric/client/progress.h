@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "fabric/client/haptic_loop.h"
+#include "fabric/client/histogram.h"
 
 namespace fabric::client {
 
@@ -35,7 +35,7 @@ class ProgressMeter {
   std::int64_t ticks_ = 0;              // after the interval's start
   std::int64_t unsettled_steps_ = 0;    // steps not kOk (not converged, corrected, rejected)
   double max_force_ = 0.0;              // N, the larger fingertip's
-  std::vector<std::int64_t> step_ns_;   // this interval's step times
+  DurationHistogram step_time_;         // this interval's steps, in the loop's own bins
   std::string remedies_;
   bool warned_ = false;
 };
